@@ -1,0 +1,7 @@
+# The seepfail executable.
+add_executable(seepfail seepfail.cc)
+target_link_libraries(seepfail PRIVATE seepfail_coupling)
+target_link_libraries(seepfail PRIVATE CLI11::CLI11)
+seepfail_target_options(seepfail)
+install(TARGETS seepfail RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY cases/ DESTINATION ${CMAKE_INSTALL_DATADIR}/seepfail/cases)

@@ -1,0 +1,11 @@
+# seepfail_fem: saturated-unsaturated seepage (Richards) on deal.II.
+file(GLOB SEEPFAIL_FEM_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/source/*.cc)
+add_library(seepfail_fem ${SEEPFAIL_FEM_SOURCES})
+add_library(seepfail::fem ALIAS seepfail_fem)
+set_target_properties(seepfail_fem PROPERTIES EXPORT_NAME fem)
+target_include_directories(seepfail_fem PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(seepfail_fem PUBLIC seepfail_common seepfail_dealii MPI::MPI_CXX)
+seepfail_target_options(seepfail_fem)
+seepfail_install_library(seepfail_fem ${CMAKE_CURRENT_SOURCE_DIR}/include)

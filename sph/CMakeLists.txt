@@ -1,0 +1,17 @@
+# seepfail_sph: three-phase SPH (soil, water, air).  No deal.II here.
+file(GLOB SEEPFAIL_SPH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/source/*.cc)
+add_library(seepfail_sph ${SEEPFAIL_SPH_SOURCES})
+add_library(seepfail::sph ALIAS seepfail_sph)
+set_target_properties(seepfail_sph PROPERTIES EXPORT_NAME sph)
+target_include_directories(seepfail_sph PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_include_directories(seepfail_sph SYSTEM PRIVATE ${HDF5_C_INCLUDE_DIRS} ${HDF5_INCLUDE_DIRS})
+target_link_libraries(seepfail_sph
+  PUBLIC seepfail_common Eigen3::Eigen OpenMP::OpenMP_CXX
+  PRIVATE ${HDF5_C_LIBRARIES} ${HDF5_LIBRARIES} MPI::MPI_C)
+if(SEEPFAIL_NATIVE)
+  target_compile_options(seepfail_sph PRIVATE $<$<NOT:$<CONFIG:Debug>>:-march=native>)
+endif()
+seepfail_target_options(seepfail_sph)
+seepfail_install_library(seepfail_sph ${CMAKE_CURRENT_SOURCE_DIR}/include)
