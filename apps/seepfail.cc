@@ -1,1 +1,198 @@
-int main(){return 0;}
+/**
+ * @file seepfail.cc
+ * @brief The seepfail command: run, check, params, bench.
+ *
+ * Exit codes: 0 success; 1 the analysis failed while running; 2 bad input
+ * (usage, case file) -- in that case nothing was computed or written.
+ */
+#include <seepfail/common/progress.h>
+#include <seepfail/common/run_directory.h>
+#include <seepfail/common/version.h>
+#include <seepfail/coupling/case_file.h>
+
+#include <deal.II/base/mpi.h>
+#include <deal.II/base/revision.h>
+
+#include <CLI/CLI.hpp>
+
+#include <iostream>
+#include <sstream>
+
+namespace
+{
+  using namespace seepfail;
+
+  constexpr int exit_failed    = 1;
+  constexpr int exit_bad_input = 2;
+
+  bool
+  is_root(MPI_Comm comm)
+  {
+    return dealii::Utilities::MPI::this_mpi_process(comm) == 0;
+  }
+
+  /** Print an error on rank 0 only. */
+  void
+  report_error(MPI_Comm comm, const std::string &message)
+  {
+    if (is_root(comm))
+      std::cerr << "seepfail: error: " << message << std::endl;
+  }
+
+  std::string
+  full_version()
+  {
+    std::ostringstream s;
+    s << version_string << "\n  deal.II " << DEAL_II_PACKAGE_VERSION
+      << ", MPI processes: "
+      << dealii::Utilities::MPI::n_mpi_processes(MPI_COMM_WORLD);
+    return s.str();
+  }
+
+  int
+  command_params(const std::string &format)
+  {
+    dealii::ParameterHandler prm;
+    coupling::declare_case_parameters(prm);
+    using PH = dealii::ParameterHandler;
+    const PH::OutputStyle style = format == "prm"  ? PH::ShortPRM :
+                                  format == "json" ? PH::JSON :
+                                                     PH::Description;
+    if (!is_root(MPI_COMM_WORLD))
+      return 0;
+    if (format == "text")
+      coupling::print_parameter_reference(std::cout);
+    else
+      prm.print_parameters(std::cout, style);
+    return 0;
+  }
+
+  int
+  command_check(const std::string &file)
+  {
+    try
+      {
+        const coupling::Case c(file);
+        if (is_root(MPI_COMM_WORLD))
+          std::cout << file << ": OK (Analysis = "
+                    << coupling::to_string(c.analysis().kind) << ")\n";
+        return 0;
+      }
+    catch (const std::exception &e)
+      {
+        report_error(MPI_COMM_WORLD, coupling::message_of(e));
+        return exit_bad_input;
+      }
+  }
+
+  int
+  command_run(const std::string &file, std::string output)
+  {
+    const MPI_Comm comm = MPI_COMM_WORLD;
+    // Parse and validate everything before touching the output folder.
+    std::unique_ptr<coupling::Case> c;
+    try
+      {
+        c = std::make_unique<coupling::Case>(file);
+      }
+    catch (const std::exception &e)
+      {
+        report_error(comm, coupling::message_of(e));
+        return exit_bad_input;
+      }
+    if (output.empty())
+      output = "results/" + c->name();
+
+    std::unique_ptr<RunDirectory> run;
+    try
+      {
+        run = std::make_unique<RunDirectory>(output,
+                                             file,
+                                             version_string,
+                                             is_root(comm));
+      }
+    catch (const std::exception &e)
+      {
+        report_error(comm,
+                     "cannot create the output folder '" + output +
+                       "': " + e.what());
+        return exit_bad_input;
+      }
+
+    if (is_root(comm))
+      std::cerr << "seepfail: running " << file << " ("
+                << coupling::to_string(c->analysis().kind) << ") into "
+                << output << "/" << std::endl;
+    try
+      {
+        coupling::run_case(*c, *run, comm);
+        run->finish();
+      }
+    catch (const std::exception &e)
+      {
+        const std::string m = coupling::message_of(e);
+        try
+          {
+            run->fail(m);
+          }
+        catch (...)
+          {}
+        report_error(comm, m + "\n(the run failed; " + output +
+                             "/summary.json says status \"failed\")");
+        return exit_failed;
+      }
+    if (is_root(comm))
+      std::cout << "seepfail: finished; results in " << output
+                << "/ (summary.json, CSV, VTU/PVD, HDF5/XDMF, PNG)\n";
+    return 0;
+  }
+} // namespace
+
+int
+main(int argc, char **argv)
+{
+  dealii::Utilities::MPI::MPI_InitFinalize mpi(argc, argv, 1);
+
+  CLI::App app{"seepfail: staged seepage-to-failure analysis of sandy ground "
+               "and river dikes (deal.II FEM seepage + three-phase SPH)"};
+  app.require_subcommand(0, 1);
+  app.set_version_flag("--version", full_version());
+
+  std::string case_file, output, format = "text";
+  auto *run = app.add_subcommand("run", "run the analysis a case file describes");
+  run->add_option("case", case_file, "case file (.prm or .json)")->required();
+  run->add_option("-o,--output", output,
+                  "output folder (default: results/<case name>)");
+
+  auto *check =
+    app.add_subcommand("check", "validate a case file without running it");
+  check->add_option("case", case_file, "case file (.prm or .json)")->required();
+
+  auto *params = app.add_subcommand(
+    "params", "print every parameter with its documentation, unit and default");
+  params
+    ->add_option("--format", format,
+                 "text (default: a commented .prm of every entry), prm (values "
+                 "only), json, description")
+    ->check(CLI::IsMember({"text", "prm", "json", "description"}));
+
+  try
+    {
+      app.parse(argc, argv);
+    }
+  catch (const CLI::ParseError &e)
+    {
+      const int code = app.exit(e);
+      return code == 0 ? 0 : exit_bad_input;
+    }
+
+  if (*run)
+    return command_run(case_file, output);
+  if (*check)
+    return command_check(case_file);
+  if (*params)
+    return command_params(format);
+  if (is_root(MPI_COMM_WORLD))
+    std::cout << app.help();
+  return 0;
+}

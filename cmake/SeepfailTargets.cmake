@@ -29,6 +29,10 @@ endfunction()
 # carries the same include paths, definitions and library instead.  Debian's
 # packaging flags (-g, -ffile-prefix-map of their build tree) are left out:
 # they only slow the build down.
+if(NOT TARGET ${DEAL_II_TARGET_RELEASE})
+  # deal.II 9.4 defines its imported targets only when this file is included.
+  include(${DEAL_II_TARGET_CONFIG})
+endif()
 if(NOT TARGET seepfail_dealii)
   add_library(seepfail_dealii INTERFACE)
   target_include_directories(seepfail_dealii SYSTEM INTERFACE ${DEAL_II_INCLUDE_DIRS})

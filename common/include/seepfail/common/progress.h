@@ -45,7 +45,7 @@ namespace seepfail
       , end_time(end_time)
       , log_interval(log_interval_s)
       , start(Clock::now())
-      , last_print(start - std::chrono::hours(1))
+      , last_print(start)
     {}
 
     /** @brief Whether standard error is a terminal. */
@@ -67,9 +67,10 @@ namespace seepfail
       const auto   now    = Clock::now();
       const double since  = seconds(now - last_print);
       const double period = is_terminal ? 0.1 : log_interval;
-      if (since < period && time < end_time)
+      if (printed_once && since < period && time < end_time)
         return;
-      last_print = now;
+      printed_once = true;
+      last_print   = now;
       const std::string line = format(time, steps, seconds(now - start), note);
       if (is_terminal)
         out << '\r' << line << "\033[K" << std::flush;
@@ -138,6 +139,7 @@ namespace seepfail
     Clock::time_point start;
     Clock::time_point last_print;
     bool              printed_live = false;
+    bool              printed_once = false;
   };
 } // namespace seepfail
 

@@ -1,0 +1,324 @@
+#include <seepfail/coupling/case_file.h>
+#include <seepfail/coupling/sph_case_parameters.h>
+
+#include <deal.II/base/exceptions.h>
+
+#include <algorithm>
+#include <fstream>
+#include <functional>
+#include <regex>
+#include <sstream>
+
+namespace seepfail::coupling
+{
+  std::string
+  to_string(const AnalysisKind kind)
+  {
+    switch (kind)
+      {
+        case AnalysisKind::fem:
+          return "fem";
+        case AnalysisKind::sph:
+          return "sph";
+        case AnalysisKind::staged:
+          return "staged";
+      }
+    return "unknown";
+  }
+
+  void
+  AnalysisParameters::declare_parameters(dealii::ParameterHandler &prm)
+  {
+    prm.declare_entry(
+      "Analysis",
+      "fem",
+      dealii::Patterns::Selection("fem|sph|staged"),
+      "What the case computes: 'fem' = saturated-unsaturated seepage "
+      "(Richards equation) on the mesh over time; 'sph' = a standalone SPH "
+      "run of the particles described in subsection SPH; 'staged' = FEM "
+      "seepage, hand-off of the failing region to the SPH, mapping back.");
+    prm.declare_entry("Title",
+                      "",
+                      dealii::Patterns::Anything(),
+                      "Free text describing the case, shown in reports.");
+  }
+
+  void
+  AnalysisParameters::parse_parameters(dealii::ParameterHandler &prm)
+  {
+    const std::string k = prm.get("Analysis");
+    kind                = k == "sph"    ? AnalysisKind::sph :
+                          k == "staged" ? AnalysisKind::staged :
+                                          AnalysisKind::fem;
+    title               = prm.get("Title");
+  }
+
+  void
+  declare_case_parameters(dealii::ParameterHandler &prm)
+  {
+    AnalysisParameters::declare_parameters(prm);
+    fem::SeepageParameters::declare_parameters(prm);
+    declare_sph_parameters(prm);
+  }
+
+  std::string
+  message_of(const std::exception &e)
+  {
+    if (const auto *d = dynamic_cast<const dealii::ExceptionBase *>(&e))
+      {
+        std::ostringstream s;
+        d->print_info(s);
+        // deal.II indents and wraps its messages over several lines;
+        // collapse the white space into one readable line.
+        std::string text =
+          std::regex_replace(s.str(), std::regex("[ \n\t]+"), " ");
+        text = std::regex_replace(text, std::regex("^ +| +$"), "");
+        return text.empty() ? std::string(d->get_exc_name()) : text;
+      }
+    return e.what();
+  }
+
+  namespace
+  {
+    /** Levenshtein distance, for "did you mean" hints. */
+    std::size_t
+    edit_distance(const std::string &a, const std::string &b)
+    {
+      std::vector<std::size_t> row(b.size() + 1);
+      for (std::size_t j = 0; j <= b.size(); ++j)
+        row[j] = j;
+      for (std::size_t i = 1; i <= a.size(); ++i)
+        {
+          std::size_t diagonal = row[0];
+          row[0]               = i;
+          for (std::size_t j = 1; j <= b.size(); ++j)
+            {
+              const std::size_t up = row[j];
+              const bool        same =
+                std::tolower(a[i - 1]) == std::tolower(b[j - 1]);
+              row[j]   = std::min({row[j] + 1, row[j - 1] + 1,
+                                   diagonal + (same ? 0 : 1)});
+              diagonal = up;
+            }
+        }
+      return row[b.size()];
+    }
+
+    /** The documented JSON tree of every declared entry. */
+    nlohmann::json
+    declared_tree()
+    {
+      dealii::ParameterHandler prm;
+      declare_case_parameters(prm);
+      std::ostringstream s;
+      prm.print_parameters(s, dealii::ParameterHandler::JSON);
+      return nlohmann::json::parse(s.str());
+    }
+
+    bool
+    is_entry(const nlohmann::json &node)
+    {
+      return node.is_object() && node.contains("documentation") &&
+             node.contains("default_value");
+    }
+
+    /** Visit every entry with its subsection path. */
+    void
+    for_each_entry(
+      const nlohmann::json &node,
+      const std::string    &path,
+      const std::function<void(const std::string &,
+                               const std::string &,
+                               const nlohmann::json &)> &visit)
+    {
+      for (const auto &[key, child] : node.items())
+        if (is_entry(child))
+          visit(path, key, child);
+        else if (child.is_object())
+          for_each_entry(child, path.empty() ? key : path + "/" + key, visit);
+    }
+
+    /** Wrap @p text into '# ' comment lines of at most 78 columns. */
+    void
+    print_comment(std::ostream &out, const std::string &indent,
+                  const std::string &text)
+    {
+      std::istringstream words(text);
+      std::string        word, line;
+      while (words >> word)
+        {
+          if (!line.empty() && indent.size() + 2 + line.size() + 1 +
+                                   word.size() > 78)
+            {
+              out << indent << "# " << line << "\n";
+              line.clear();
+            }
+          line += (line.empty() ? "" : " ") + word;
+        }
+      if (!line.empty())
+        out << indent << "# " << line << "\n";
+    }
+
+    void
+    print_section(std::ostream &out, const nlohmann::json &node,
+                  const std::string &indent)
+    {
+      for (const auto &[key, child] : node.items())
+        if (is_entry(child))
+          {
+            print_comment(out, indent, child["documentation"].get<std::string>());
+            print_comment(out, indent,
+                          "Allowed: " +
+                            child["pattern_description"].get<std::string>());
+            out << indent << "set " << key << " = "
+                << child["default_value"].get<std::string>() << "\n\n";
+          }
+      for (const auto &[key, child] : node.items())
+        if (!is_entry(child) && child.is_object())
+          {
+            out << indent << "subsection " << key << "\n";
+            print_section(out, child, indent + "  ");
+            out << indent << "end\n\n";
+          }
+    }
+
+    /** Values only, as nested JSON objects (no docs or patterns). */
+    nlohmann::json
+    values_as_json(const dealii::ParameterHandler &prm)
+    {
+      std::ostringstream s;
+      prm.print_parameters(s, dealii::ParameterHandler::ShortJSON);
+      return nlohmann::json::parse(s.str());
+    }
+  } // namespace
+
+  void
+  print_parameter_reference(std::ostream &out)
+  {
+    out << "# seepfail case-file reference: every entry with its meaning "
+           "(units in\n# brackets), allowed values and default.  This is "
+           "itself a valid case file.\n\n";
+    print_section(out, declared_tree(), "");
+  }
+
+  std::vector<std::string>
+  closest_entry_names(const std::string &name)
+  {
+    std::vector<std::pair<std::size_t, std::string>> candidates;
+    for_each_entry(declared_tree(),
+                   "",
+                   [&](const std::string &path,
+                       const std::string &key,
+                       const nlohmann::json &) {
+                     const std::size_t d = edit_distance(name, key);
+                     if (d <= 3 && d < key.size())
+                       candidates.emplace_back(d,
+                                               path.empty() ? key :
+                                                              path + "/" + key);
+                   });
+    std::stable_sort(candidates.begin(),
+                     candidates.end(),
+                     [](const auto &a, const auto &b) {
+                       return a.first < b.first;
+                     });
+    std::vector<std::string> names;
+    for (const auto &c : candidates)
+      if (names.size() < 3)
+        names.push_back(c.second);
+    return names;
+  }
+
+  Case::Case(const std::filesystem::path &file)
+    : case_file(file)
+  {
+    const std::string where = file.string();
+    {
+      std::ifstream probe(file);
+      if (!probe)
+        throw CaseError(where + ": cannot open the case file (does it exist?)");
+    }
+    dealii::ParameterHandler prm;
+    declare_case_parameters(prm);
+    try
+      {
+        if (file.extension() == ".json")
+          {
+            std::ifstream in(file);
+            prm.parse_input_from_json(in);
+          }
+        else
+          prm.parse_input(file.string());
+      }
+    catch (const std::exception &e)
+      {
+        std::string m = message_of(e);
+        if (m.find(file.filename().string()) == std::string::npos)
+          m = where + ": " + m;
+        std::smatch match;
+        if (std::regex_search(m, match,
+                              std::regex("No entry with name <([^>]*)>")))
+          {
+            const auto near = closest_entry_names(match[1].str());
+            if (!near.empty())
+              {
+                m += " Did you mean";
+                for (std::size_t i = 0; i < near.size(); ++i)
+                  m += (i ? " or '" : " '") + near[i] + "'";
+                m += "?";
+              }
+          }
+        throw CaseError(m + "\n(`seepfail params` lists every entry, its "
+                            "allowed values and its default.)");
+      }
+
+    const auto directory = std::filesystem::absolute(file).parent_path();
+    try
+      {
+        analysis_parameters.parse_parameters(prm);
+        fem_parameters.parse_parameters(prm, directory);
+        sph_description = parse_sph_parameters(prm, directory);
+        switch (analysis_parameters.kind)
+          {
+            case AnalysisKind::fem:
+              fem_parameters.validate();
+              break;
+            case AnalysisKind::sph:
+              break;
+            case AnalysisKind::staged:
+              throw std::runtime_error(
+                "entry 'Analysis': 'staged' (the FEM -> SPH hand-off) is "
+                "not available in this version; allowed now: fem, sph");
+          }
+      }
+    catch (const std::exception &e)
+      {
+        throw CaseError(where + ": " + message_of(e));
+      }
+    parameter_values = values_as_json(prm);
+  }
+
+  void
+  run_case(const Case &c, RunDirectory &run, MPI_Comm communicator)
+  {
+    run.set_parameters(c.parameters_as_json());
+    run.set_result("analysis", to_string(c.analysis().kind));
+    run.checkpoint();
+    switch (c.analysis().kind)
+      {
+        case AnalysisKind::fem:
+          fem::run_seepage_analysis(c.fem(), run, communicator);
+          break;
+        case AnalysisKind::sph:
+          if (dealii::Utilities::MPI::n_mpi_processes(communicator) != 1)
+            throw std::runtime_error(
+              "the SPH solver runs on one MPI process with OpenMP threads "
+              "(set OMP_NUM_THREADS); start it without mpirun");
+          sph::run_case(c.sph(), run);
+          break;
+        case AnalysisKind::staged:
+          throw std::runtime_error(
+            "Analysis = staged: the FEM -> SPH hand-off is not implemented "
+            "in this version; run 'fem' or 'sph'");
+      }
+  }
+} // namespace seepfail::coupling

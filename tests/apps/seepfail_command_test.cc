@@ -1,0 +1,139 @@
+// The seepfail command as a user meets it: exit codes and messages.
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <sys/wait.h>
+
+namespace
+{
+  namespace fs = std::filesystem;
+
+  struct Result
+  {
+    int         exit_code;
+    std::string output; // stdout and stderr together
+  };
+
+  Result
+  seepfail(const std::string &arguments)
+  {
+    const std::string command =
+      std::string(SEEPFAIL_EXECUTABLE) + " " + arguments + " 2>&1";
+    FILE *pipe = ::popen(command.c_str(), "r");
+    if (pipe == nullptr)
+      return {-1, "popen failed"};
+    std::string           output;
+    std::array<char, 512> buffer{};
+    while (std::fgets(buffer.data(), buffer.size(), pipe) != nullptr)
+      output += buffer.data();
+    const int status = ::pclose(pipe);
+    return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, output};
+  }
+
+  fs::path
+  write_case(const std::string &name, const std::string &text)
+  {
+    const fs::path dir = fs::temp_directory_path() /
+                         ("seepfail_cmd_" + std::to_string(::getpid()));
+    fs::create_directories(dir);
+    const fs::path file = dir / name;
+    std::ofstream(file) << text;
+    return file;
+  }
+
+  bool
+  contains(const std::string &text, const std::string &part)
+  {
+    return text.find(part) != std::string::npos;
+  }
+} // namespace
+
+TEST(SeepfailCommand, VersionNamesGitRevision)
+{
+  const auto r = seepfail("--version");
+  EXPECT_EQ(r.exit_code, 0);
+  EXPECT_TRUE(contains(r.output, "seepfail 0.")) << r.output;
+  EXPECT_TRUE(contains(r.output, "(git ")) << r.output;
+  EXPECT_TRUE(contains(r.output, "deal.II 9.4")) << r.output;
+}
+
+TEST(SeepfailCommand, HelpListsSubcommands)
+{
+  const auto r = seepfail("--help");
+  EXPECT_EQ(r.exit_code, 0);
+  for (const char *sub : {"run", "check", "params"})
+    EXPECT_TRUE(contains(r.output, sub)) << sub;
+}
+
+TEST(SeepfailCommand, CheckNamesMisspeltEntryAndLine)
+{
+  const auto file =
+    write_case("typo.prm", "set Analysis = sph\n\nset Tilte = x\n");
+  const auto r = seepfail("check " + file.string());
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_TRUE(contains(r.output, "typo.prm")) << r.output;
+  EXPECT_TRUE(contains(r.output, "Line <3>")) << r.output;
+  EXPECT_TRUE(contains(r.output, "Tilte")) << r.output;
+  EXPECT_TRUE(contains(r.output, "Did you mean 'Title'")) << r.output;
+}
+
+TEST(SeepfailCommand, CheckRejectsValueOutsideItsPattern)
+{
+  const auto file = write_case("bad_value.prm", "set Analysis = dem\n");
+  const auto r    = seepfail("check " + file.string());
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_TRUE(contains(r.output, "bad_value.prm")) << r.output;
+  EXPECT_TRUE(contains(r.output, "dem")) << r.output;
+  EXPECT_TRUE(contains(r.output, "fem|sph|staged")) << r.output;
+}
+
+TEST(SeepfailCommand, MissingCaseFileIsBadInputAndWritesNothing)
+{
+  const fs::path out = fs::temp_directory_path() / "seepfail_cmd_never";
+  fs::remove_all(out);
+  const auto r = seepfail("run /nonexistent/case.prm --output " + out.string());
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_TRUE(contains(r.output, "/nonexistent/case.prm")) << r.output;
+  EXPECT_TRUE(contains(r.output, "cannot open")) << r.output;
+  EXPECT_FALSE(fs::exists(out));
+}
+
+TEST(SeepfailCommand, InvalidCaseLeavesEarlierResultsUntouched)
+{
+  const fs::path out = fs::temp_directory_path() /
+                       ("seepfail_cmd_keep_" + std::to_string(::getpid()));
+  fs::create_directories(out);
+  std::ofstream(out / "summary.json") << "{\"status\": \"finished\"}\n";
+  const auto file = write_case("bad.prm", "set Analysis = fem\nset X = 1\n");
+  const auto r    = seepfail("run " + file.string() + " --output " +
+                          out.string());
+  EXPECT_EQ(r.exit_code, 2);
+  std::ifstream in(out / "summary.json");
+  std::string   text((std::istreambuf_iterator<char>(in)),
+                   std::istreambuf_iterator<char>());
+  EXPECT_EQ(text, "{\"status\": \"finished\"}\n");
+  fs::remove_all(out);
+}
+
+TEST(SeepfailCommand, ParamsPrintsDocumentationAllowedValuesAndDefaults)
+{
+  const auto r = seepfail("params");
+  EXPECT_EQ(r.exit_code, 0);
+  EXPECT_TRUE(contains(r.output, "set Analysis = fem")) << r.output;
+  EXPECT_TRUE(contains(r.output, "# Allowed: [Selection fem|sph|staged ]"));
+  EXPECT_TRUE(contains(r.output, "subsection SPH"));
+  EXPECT_TRUE(contains(r.output, "subsection FEM"));
+  const auto j = seepfail("params --format json");
+  EXPECT_EQ(j.exit_code, 0);
+  EXPECT_TRUE(contains(j.output, "\"documentation\""));
+}
+
+TEST(SeepfailCommand, UnknownSubcommandIsBadInput)
+{
+  const auto r = seepfail("frobnicate");
+  EXPECT_EQ(r.exit_code, 2);
+}

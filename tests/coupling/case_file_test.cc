@@ -1,0 +1,92 @@
+// The case-file grammar: reference output, JSON input, error messages.
+#include <seepfail/coupling/case_file.h>
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+namespace
+{
+  namespace fs = std::filesystem;
+
+  fs::path
+  write_case(const std::string &name, const std::string &text)
+  {
+    const fs::path dir = fs::temp_directory_path() /
+                         ("seepfail_case_" + std::to_string(::getpid()));
+    fs::create_directories(dir);
+    std::ofstream(dir / name) << text;
+    return dir / name;
+  }
+
+  std::string
+  error_of(const fs::path &file)
+  {
+    try
+      {
+        seepfail::coupling::Case c(file);
+      }
+    catch (const seepfail::coupling::CaseError &e)
+      {
+        return e.what();
+      }
+    return "";
+  }
+} // namespace
+
+TEST(CaseFile, ReferenceListingIsItselfParseable)
+{
+  std::ostringstream reference;
+  seepfail::coupling::print_parameter_reference(reference);
+  dealii::ParameterHandler prm;
+  seepfail::coupling::declare_case_parameters(prm);
+  EXPECT_NO_THROW(prm.parse_input_from_string(reference.str()));
+  EXPECT_NE(reference.str().find("# Allowed:"), std::string::npos);
+}
+
+TEST(CaseFile, ClosestEntryNamesSuggestsTheDeclaredSpelling)
+{
+  const auto near = seepfail::coupling::closest_entry_names("Analyis");
+  ASSERT_FALSE(near.empty());
+  EXPECT_EQ(near.front(), "Analysis");
+  EXPECT_TRUE(seepfail::coupling::closest_entry_names("Zzzzzzzzzzzz").empty());
+}
+
+TEST(CaseFile, UndeclaredEntryNamesFileLineAndEntry)
+{
+  const auto        file = write_case("undeclared.prm",
+                               "set Analysis = sph\nset Titel = dam\n");
+  const std::string m    = error_of(file);
+  EXPECT_NE(m.find("undeclared.prm"), std::string::npos) << m;
+  EXPECT_NE(m.find("Line <2>"), std::string::npos) << m;
+  EXPECT_NE(m.find("Titel"), std::string::npos) << m;
+}
+
+TEST(CaseFile, MissingFileIsReported)
+{
+  const std::string m = error_of("/nonexistent/none.prm");
+  EXPECT_NE(m.find("/nonexistent/none.prm"), std::string::npos) << m;
+  EXPECT_NE(m.find("cannot open"), std::string::npos) << m;
+}
+
+TEST(CaseFile, StagedAnalysisIsRefusedAtCheckTime)
+{
+  const auto        file = write_case("staged.prm", "set Analysis = staged\n");
+  const std::string m    = error_of(file);
+  EXPECT_NE(m.find("staged"), std::string::npos) << m;
+  EXPECT_NE(m.find("allowed now"), std::string::npos) << m;
+}
+
+TEST(CaseFile, JsonInputGivesTheSameValues)
+{
+  // A JSON case as `seepfail params --format json` writes it, edited.
+  const auto file = write_case("case.json",
+                               R"({"Analysis": {"value": "sph"},
+                                   "Title": {"value": "from json"}})");
+  const seepfail::coupling::Case c(file);
+  EXPECT_EQ(c.analysis().kind, seepfail::coupling::AnalysisKind::sph);
+  EXPECT_EQ(c.analysis().title, "from json");
+  EXPECT_EQ(c.parameters_as_json()["Title"], "from json");
+}
