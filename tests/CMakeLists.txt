@@ -47,7 +47,7 @@ function(seepfail_add_test name)
       ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMP_NUM_THREADS=${T_THREADS}")
 endfunction()
 
-foreach(dir common fem sph coupling apps)
+foreach(dir common fem sph coupling apps install)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})
   endif()
