@@ -1,38 +1,57 @@
-// Placeholder of the FEM entry points: replaced by the Richards solver.
+// Driver of the FEM seepage analysis: builds the solver of the case's
+// dimension, marches it and writes the postprocessed results.
+#include <seepfail/common/progress.h>
+#include <seepfail/fem/richards_problem.h>
 #include <seepfail/fem/seepage_analysis.h>
+#include <seepfail/fem/seepage_output.h>
 
-#include <stdexcept>
+#include <iostream>
+#include <sstream>
 
 namespace seepfail::fem
 {
-  void
-  SeepageParameters::declare_parameters(dealii::ParameterHandler &prm)
+  namespace
   {
-    prm.enter_subsection("Mesh");
-    prm.declare_entry("Dimension",
-                      "2",
-                      dealii::Patterns::Integer(2, 3),
-                      "Spatial dimension of the FEM analysis (2 = plane "
-                      "strain cross-section, 3 = full 3D).");
-    prm.leave_subsection();
-  }
+    template <int dim>
+    void
+    run_dim(const SeepageParameters &parameters,
+            RunDirectory            &run,
+            MPI_Comm                 comm)
+    {
+      RichardsProblem<dim> problem(parameters, comm);
+      problem.setup();
+      SeepageOutput<dim> output(problem, run);
+      const bool         steady = parameters.time.mode == "steady";
+      ProgressReporter   progress(std::cerr,
+                                ProgressReporter::stderr_is_terminal(),
+                                "fem",
+                                steady ? 0.0 : parameters.time.end_time);
+      problem.run([&]() {
+        output.write();
+        if (run.is_writer())
+          {
+            std::ostringstream note;
+            note << "dt = " << problem.last_step_size << " s, "
+                 << problem.total_nonlinear << " Picard its";
+            progress.update(problem.time(), problem.n_steps, note.str());
+            run.checkpoint();
+          }
+      });
+      if (run.is_writer())
+        progress.finish();
+      output.finish();
+    }
+  } // namespace
 
   void
-  SeepageParameters::parse_parameters(dealii::ParameterHandler &prm,
-                                      const std::filesystem::path &)
+  run_seepage_analysis(const SeepageParameters &parameters,
+                       RunDirectory            &run,
+                       MPI_Comm                 communicator)
   {
-    prm.enter_subsection("Mesh");
-    dim = prm.get_integer("Dimension");
-    prm.leave_subsection();
-  }
-
-  void
-  SeepageParameters::validate() const
-  {}
-
-  void
-  run_seepage_analysis(const SeepageParameters &, RunDirectory &, MPI_Comm)
-  {
-    throw std::runtime_error("the FEM seepage analysis is not built yet");
+    parameters.validate();
+    if (parameters.dim == 2)
+      run_dim<2>(parameters, run, communicator);
+    else
+      run_dim<3>(parameters, run, communicator);
   }
 } // namespace seepfail::fem

@@ -1,0 +1,228 @@
+/**
+ * @file richards_problem.h
+ * @brief The saturated-unsaturated seepage solver: mixed-form Richards
+ *        equation with the pressure head as unknown.
+ *
+ * \f[
+ *   \frac{\partial \theta(\psi)}{\partial t} + S_s S_w \frac{\partial
+ *   \psi}{\partial t} = \nabla\cdot\bigl(K_s k_r(\psi)\nabla(\psi + z)\bigr)
+ * \f]
+ * (DESIGN.md §3), backward Euler in time with the modified Picard iteration
+ * of Celia, Bouloutas & Zarba (1990, Water Resour. Res. 26(7)), which keeps
+ * \f$\theta\f$ in the time derivative and so conserves mass; the storage
+ * terms are lumped (nodal quadrature) against oscillations at sharp fronts.
+ * Steady states are reached by pseudo-time marching with growing steps.
+ */
+#ifndef SEEPFAIL_FEM_RICHARDS_PROBLEM_H
+#define SEEPFAIL_FEM_RICHARDS_PROBLEM_H
+
+#include <seepfail/fem/hydraulic_models.h>
+#include <seepfail/fem/seepage_analysis.h>
+
+#include <deal.II/base/index_set.h>
+#include <deal.II/base/point.h>
+#include <deal.II/base/tensor.h>
+#include <deal.II/distributed/tria.h>
+#include <deal.II/dofs/dof_handler.h>
+#include <deal.II/fe/fe_q.h>
+#include <deal.II/fe/mapping_q.h>
+#include <deal.II/lac/affine_constraints.h>
+#include <deal.II/lac/petsc_sparse_matrix.h>
+#include <deal.II/lac/petsc_vector.h>
+
+#include <functional>
+#include <map>
+#include <vector>
+
+namespace seepfail::fem
+{
+  /** @brief What one time step cost and whether it converged. */
+  struct StepStatistics
+  {
+    bool         converged            = false;
+    unsigned int nonlinear_iterations = 0;
+    unsigned int linear_iterations    = 0; ///< summed over the Picard steps
+    double       last_change = 0; ///< max |Δψ| of the last iterate [m]
+    double       step_change = 0; ///< max |ψ^{n+1} - ψ^n| [m]
+  };
+
+  /** @brief Cumulative water balance since the start [m^3 (per m in 2D)]. */
+  struct WaterBalance
+  {
+    double storage_change = 0; ///< ∫ Δ(θ + S_s S_w ψ) dV
+    double inflow         = 0; ///< ∫∫ boundary inflow dt
+    /** @brief |storage change - inflow| / max(|inflow|, |storage|). */
+    double
+    relative_error() const;
+  };
+
+  /**
+   * @brief Richards solver on a distributed mesh (dim = 2 or 3); the last
+   *        coordinate is the elevation z [m].
+   */
+  template <int dim>
+  class RichardsProblem
+  {
+  public:
+    /** @brief Builds the mesh, the soils and the boundary map. */
+    RichardsProblem(const SeepageParameters &parameters, MPI_Comm comm);
+
+    /** @brief Distribute DoFs, set up matrices and the initial state. */
+    void
+    setup();
+
+    /**
+     * @brief One backward Euler step of size @p dt [s] from the current
+     *        time (no retry); on failure the state is left unchanged.
+     */
+    StepStatistics
+    step(double dt);
+
+    /**
+     * @brief March to the end time (transient) or to a steady state, with
+     *        adaptive steps; @p output is called at each output time (and
+     *        once at the start with the initial state).
+     * @throws std::runtime_error when the step falls below the minimum.
+     */
+    void
+    run(const std::function<void()> &output);
+
+    /** @brief Optional volumetric source [1/s] (manufactured solutions). */
+    std::function<double(const dealii::Point<dim> &)> source_term;
+    /** @brief Optional total head [m] replacing every 'total head'
+     *         boundary's hydrograph (manufactured solutions). */
+    std::function<double(const dealii::Point<dim> &)> head_override;
+
+    /** @name State and results */
+    ///@{
+    double
+    time() const
+    {
+      return current_time;
+    }
+    const dealii::DoFHandler<dim> &
+    get_dof_handler() const
+    {
+      return dof_handler;
+    }
+    const dealii::Mapping<dim> &
+    get_mapping() const
+    {
+      return mapping;
+    }
+    /** @brief ψ [m] with ghost entries. */
+    const dealii::PETScWrappers::MPI::Vector &
+    solution() const
+    {
+      return psi;
+    }
+    /** @brief Soil of a cell's material id. */
+    const Soil &
+    soil(dealii::types::material_id id) const;
+    /** @brief Saturated conductivity tensor of @p soil [m/s]. */
+    dealii::Tensor<2, dim>
+    conductivity_tensor(const Soil &soil) const;
+    /** @brief Inflow rate through each boundary slot at the last step
+     *         [m^3/s (per m in 2D)], positive into the soil. */
+    const std::vector<double> &
+    boundary_inflow() const
+    {
+      return inflow_rate;
+    }
+    const WaterBalance &
+    water_balance() const
+    {
+      return balance;
+    }
+    /** @brief Boundary slot of a face boundary id, or -1 (no flow). */
+    int
+    boundary_slot(dealii::types::boundary_id id) const;
+    /** @brief Face boundary ids of a physical-group name. */
+    std::vector<dealii::types::boundary_id>
+    face_ids(const std::string &group) const;
+    /**
+     * @brief ψ [m] and ∇h at a point; collective over the communicator.
+     * @return false if no process owns a cell containing @p p.
+     */
+    bool
+                  evaluate(const dealii::Point<dim> &p,
+                           double                   &psi_value,
+                           dealii::Tensor<1, dim>   &grad_h) const;
+    unsigned long n_steps         = 0; ///< accepted steps
+    unsigned long total_nonlinear = 0; ///< Picard iterations
+    unsigned long total_linear    = 0; ///< Krylov iterations
+    unsigned long n_linear_solves = 0;
+    unsigned long n_failed_steps  = 0;
+    double        last_step_size  = 0;
+    ///@}
+
+    const SeepageParameters &parameters;
+    MPI_Comm                 comm;
+
+  private:
+    /** @brief Role of a boundary node (strongest condition wins). */
+    enum class NodeKind
+    {
+      flux,
+      rainfall,
+      seepage,
+      reservoir,
+      head
+    };
+    struct BoundaryNode
+    {
+      unsigned int       slot;
+      NodeKind           kind;
+      dealii::Point<dim> point;
+      bool               fixed     = false; ///< ψ prescribed now
+      double             psi_fixed = 0;     ///< the prescribed ψ [m]
+    };
+
+    void
+    make_mesh();
+    void
+    set_initial_condition();
+    void
+    find_boundary_nodes();
+    /** @brief Prescribed values and active sets at time @p t; returns the
+     *         number of switches (all processes). */
+    unsigned int
+    update_boundary_nodes(double t, bool with_residual);
+    void
+    make_constraints();
+    void
+    assemble_system(double dt, double t);
+    /** @brief Residual without boundary fluxes: storage + divergence
+     *         terms (positive where water must come in). */
+    void
+    assemble_residual(double dt);
+    unsigned int
+    solve_linear();
+    double
+    storage_change() const;
+
+    dealii::parallel::distributed::Triangulation<dim> triangulation;
+    dealii::FE_Q<dim>                                 fe;
+    dealii::MappingQ<dim>                             mapping;
+    dealii::DoFHandler<dim>                           dof_handler;
+    dealii::IndexSet                                  owned, relevant;
+    dealii::AffineConstraints<double>                 hanging, constraints;
+
+    dealii::PETScWrappers::MPI::SparseMatrix matrix;
+    dealii::PETScWrappers::MPI::Vector       rhs, psi_owned;
+    dealii::PETScWrappers::MPI::Vector       psi, psi_old; // ghosted
+    dealii::PETScWrappers::MPI::Vector       residual;     // ghosted
+    dealii::PETScWrappers::MPI::Vector       neumann_load; // ghosted
+
+    std::vector<Soil>                                       soils;
+    std::map<dealii::types::material_id, unsigned int>      soil_of_material;
+    std::map<dealii::types::boundary_id, unsigned int>      slot_of_boundary;
+    std::map<dealii::types::global_dof_index, BoundaryNode> nodes;
+
+    double              current_time = 0;
+    std::vector<double> inflow_rate;
+    WaterBalance        balance;
+  };
+} // namespace seepfail::fem
+
+#endif
