@@ -54,10 +54,10 @@ namespace
   {
     dealii::ParameterHandler prm;
     coupling::declare_case_parameters(prm);
-    using PH = dealii::ParameterHandler;
-    const PH::OutputStyle style = format == "prm"  ? PH::ShortPRM :
-                                  format == "json" ? PH::JSON :
-                                                     PH::Description;
+    using PH                    = dealii::ParameterHandler;
+    const PH::OutputStyle style = format == "prm"    ? PH::ShortPRM
+                                  : format == "json" ? PH::JSON
+                                                     : PH::Description;
     if (!is_root(MPI_COMM_WORLD))
       return 0;
     if (format == "text")
@@ -137,8 +137,9 @@ namespace
           }
         catch (...)
           {}
-        report_error(comm, m + "\n(the run failed; " + output +
-                             "/summary.json says status \"failed\")");
+        report_error(comm,
+                     m + "\n(the run failed; " + output +
+                       "/summary.json says status \"failed\")");
         return exit_failed;
       }
     if (is_root(comm))
@@ -159,9 +160,11 @@ main(int argc, char **argv)
   app.set_version_flag("--version", full_version());
 
   std::string case_file, output, format = "text";
-  auto *run = app.add_subcommand("run", "run the analysis a case file describes");
+  auto       *run =
+    app.add_subcommand("run", "run the analysis a case file describes");
   run->add_option("case", case_file, "case file (.prm or .json)")->required();
-  run->add_option("-o,--output", output,
+  run->add_option("-o,--output",
+                  output,
                   "output folder (default: results/<case name>)");
 
   auto *check =
@@ -169,9 +172,11 @@ main(int argc, char **argv)
   check->add_option("case", case_file, "case file (.prm or .json)")->required();
 
   auto *params = app.add_subcommand(
-    "params", "print every parameter with its documentation, unit and default");
+    "params",
+    "print every parameter with its documentation, unit and default");
   params
-    ->add_option("--format", format,
+    ->add_option("--format",
+                 format,
                  "text (default: a commented .prm of every entry), prm (values "
                  "only), json, description")
     ->check(CLI::IsMember({"text", "prm", "json", "description"}));

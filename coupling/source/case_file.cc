@@ -47,9 +47,9 @@ namespace seepfail::coupling
   AnalysisParameters::parse_parameters(dealii::ParameterHandler &prm)
   {
     const std::string k = prm.get("Analysis");
-    kind                = k == "sph"    ? AnalysisKind::sph :
-                          k == "staged" ? AnalysisKind::staged :
-                                          AnalysisKind::fem;
+    kind                = k == "sph"      ? AnalysisKind::sph
+                          : k == "staged" ? AnalysisKind::staged
+                                          : AnalysisKind::fem;
     title               = prm.get("Title");
   }
 
@@ -96,8 +96,8 @@ namespace seepfail::coupling
               const std::size_t up = row[j];
               const bool        same =
                 std::tolower(a[i - 1]) == std::tolower(b[j - 1]);
-              row[j]   = std::min({row[j] + 1, row[j - 1] + 1,
-                                   diagonal + (same ? 0 : 1)});
+              row[j] = std::min(
+                {row[j] + 1, row[j - 1] + 1, diagonal + (same ? 0 : 1)});
               diagonal = up;
             }
         }
@@ -124,12 +124,11 @@ namespace seepfail::coupling
 
     /** Visit every entry with its subsection path. */
     void
-    for_each_entry(
-      const nlohmann::json &node,
-      const std::string    &path,
-      const std::function<void(const std::string &,
-                               const std::string &,
-                               const nlohmann::json &)> &visit)
+    for_each_entry(const nlohmann::json                              &node,
+                   const std::string                                 &path,
+                   const std::function<void(const std::string &,
+                                            const std::string &,
+                                            const nlohmann::json &)> &visit)
     {
       for (const auto &[key, child] : node.items())
         if (is_entry(child))
@@ -140,15 +139,16 @@ namespace seepfail::coupling
 
     /** Wrap @p text into '# ' comment lines of at most 78 columns. */
     void
-    print_comment(std::ostream &out, const std::string &indent,
+    print_comment(std::ostream      &out,
+                  const std::string &indent,
                   const std::string &text)
     {
       std::istringstream words(text);
       std::string        word, line;
       while (words >> word)
         {
-          if (!line.empty() && indent.size() + 2 + line.size() + 1 +
-                                   word.size() > 78)
+          if (!line.empty() &&
+              indent.size() + 2 + line.size() + 1 + word.size() > 78)
             {
               out << indent << "# " << line << "\n";
               line.clear();
@@ -160,14 +160,18 @@ namespace seepfail::coupling
     }
 
     void
-    print_section(std::ostream &out, const nlohmann::json &node,
-                  const std::string &indent)
+    print_section(std::ostream         &out,
+                  const nlohmann::json &node,
+                  const std::string    &indent)
     {
       for (const auto &[key, child] : node.items())
         if (is_entry(child))
           {
-            print_comment(out, indent, child["documentation"].get<std::string>());
-            print_comment(out, indent,
+            print_comment(out,
+                          indent,
+                          child["documentation"].get<std::string>());
+            print_comment(out,
+                          indent,
                           "Allowed: " +
                             child["pattern_description"].get<std::string>());
             out << indent << "set " << key << " = "
@@ -213,8 +217,8 @@ namespace seepfail::coupling
                      const std::size_t d = edit_distance(name, key);
                      if (d <= 3 && d < key.size())
                        candidates.emplace_back(d,
-                                               path.empty() ? key :
-                                                              path + "/" + key);
+                                               path.empty() ? key
+                                                            : path + "/" + key);
                    });
     std::stable_sort(candidates.begin(),
                      candidates.end(),
@@ -229,7 +233,7 @@ namespace seepfail::coupling
   }
 
   Case::Case(const std::filesystem::path &file)
-    : case_file(file)
+      : case_file(file)
   {
     const std::string where = file.string();
     {
@@ -255,7 +259,8 @@ namespace seepfail::coupling
         if (m.find(file.filename().string()) == std::string::npos)
           m = where + ": " + m;
         std::smatch match;
-        if (std::regex_search(m, match,
+        if (std::regex_search(m,
+                              match,
                               std::regex("No entry with name <([^>]*)>")))
           {
             const auto near = closest_entry_names(match[1].str());

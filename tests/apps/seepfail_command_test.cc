@@ -109,8 +109,7 @@ TEST(SeepfailCommand, InvalidCaseLeavesEarlierResultsUntouched)
   fs::create_directories(out);
   std::ofstream(out / "summary.json") << "{\"status\": \"finished\"}\n";
   const auto file = write_case("bad.prm", "set Analysis = fem\nset X = 1\n");
-  const auto r    = seepfail("run " + file.string() + " --output " +
-                          out.string());
+  const auto r = seepfail("run " + file.string() + " --output " + out.string());
   EXPECT_EQ(r.exit_code, 2);
   std::ifstream in(out / "summary.json");
   std::string   text((std::istreambuf_iterator<char>(in)),

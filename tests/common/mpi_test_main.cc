@@ -17,7 +17,9 @@ main(int argc, char **argv)
       if (std::freopen("/dev/null", "w", stdout) == nullptr)
         return 1;
       delete ::testing::UnitTest::GetInstance()->listeners().Release(
-        ::testing::UnitTest::GetInstance()->listeners().default_result_printer());
+        ::testing::UnitTest::GetInstance()
+          ->listeners()
+          .default_result_printer());
     }
   const int result = RUN_ALL_TESTS();
   // Every rank must agree: a failure on rank 1 fails the test.

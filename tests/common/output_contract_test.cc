@@ -25,9 +25,9 @@ namespace
   fs::path
   fresh_folder(const std::string &name)
   {
-    const fs::path p = fs::temp_directory_path() /
-                       ("seepfail_test_" + name + "_" +
-                        std::to_string(::getpid()));
+    const fs::path p =
+      fs::temp_directory_path() /
+      ("seepfail_test_" + name + "_" + std::to_string(::getpid()));
     fs::remove_all(p);
     fs::create_directories(p);
     return p;
@@ -116,7 +116,7 @@ TEST(RunDirectory, RerunIntoFinishedFolderNoLongerLooksComplete)
 
 TEST(RunDirectory, NonWriterRankWritesNothing)
 {
-  const auto dir = fresh_folder("nonwriter") / "sub";
+  const auto             dir = fresh_folder("nonwriter") / "sub";
   seepfail::RunDirectory run(dir, "case.prm", "v", false);
   run.finish();
   EXPECT_FALSE(fs::exists(dir / "summary.json"));

@@ -7,9 +7,9 @@
 
 TEST(ProgressReporter, LineShowsTimeStepsWallAndEta)
 {
-  std::ostringstream          out;
+  std::ostringstream         out;
   seepfail::ProgressReporter p(out, false, "fem", 100.0);
-  const std::string           line = p.format(25.0, 40, 10.0, "dt = 1 s");
+  const std::string          line = p.format(25.0, 40, 10.0, "dt = 1 s");
   EXPECT_NE(line.find("[fem] t = 25 / 100 s"), std::string::npos);
   EXPECT_NE(line.find("step 40"), std::string::npos);
   // 10 s of wall for a quarter of the run: 30 s to go.
@@ -19,7 +19,7 @@ TEST(ProgressReporter, LineShowsTimeStepsWallAndEta)
 
 TEST(ProgressReporter, PlainLogLinesWhenNotATerminal)
 {
-  std::ostringstream          out;
+  std::ostringstream         out;
   seepfail::ProgressReporter p(out, false, "sph", 1.0, 1e9);
   p.update(0.1, 1);  // first update always prints
   p.update(0.2, 2);  // within the log interval: silent

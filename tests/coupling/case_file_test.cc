@@ -56,9 +56,9 @@ TEST(CaseFile, ClosestEntryNamesSuggestsTheDeclaredSpelling)
 
 TEST(CaseFile, UndeclaredEntryNamesFileLineAndEntry)
 {
-  const auto        file = write_case("undeclared.prm",
-                               "set Analysis = sph\nset Titel = dam\n");
-  const std::string m    = error_of(file);
+  const auto file =
+    write_case("undeclared.prm", "set Analysis = sph\nset Titel = dam\n");
+  const std::string m = error_of(file);
   EXPECT_NE(m.find("undeclared.prm"), std::string::npos) << m;
   EXPECT_NE(m.find("Line <2>"), std::string::npos) << m;
   EXPECT_NE(m.find("Titel"), std::string::npos) << m;
@@ -82,7 +82,7 @@ TEST(CaseFile, StagedAnalysisIsRefusedAtCheckTime)
 TEST(CaseFile, JsonInputGivesTheSameValues)
 {
   // A JSON case as `seepfail params --format json` writes it, edited.
-  const auto file = write_case("case.json",
+  const auto                     file = write_case("case.json",
                                R"({"Analysis": {"value": "sph"},
                                    "Title": {"value": "from json"}})");
   const seepfail::coupling::Case c(file);

@@ -63,7 +63,7 @@ namespace seepfail
    * the temporary is removed.
    */
   inline void
-  write_file_atomically(const std::filesystem::path              &target,
+  write_file_atomically(const std::filesystem::path               &target,
                         const std::function<void(std::ostream &)> &write_body)
   {
     const auto temporary = temporary_sibling(target);
@@ -95,8 +95,7 @@ namespace seepfail
   write_file_atomically(const std::filesystem::path &target,
                         const std::string           &content)
   {
-    write_file_atomically(target,
-                          [&](std::ostream &out) { out << content; });
+    write_file_atomically(target, [&](std::ostream &out) { out << content; });
   }
 } // namespace seepfail
 

@@ -33,8 +33,8 @@ namespace seepfail
     CsvTable(std::filesystem::path           file,
              std::vector<std::string>        columns,
              const std::vector<std::string> &comment = {})
-      : target(std::move(file))
-      , columns(std::move(columns))
+        : target(std::move(file))
+        , columns(std::move(columns))
     {
       for (const auto &c : comment)
         header += "# " + c + "\n";

@@ -34,18 +34,18 @@ namespace seepfail
      * @param end_time      simulated end time [s]
      * @param log_interval_s wall seconds between plain log lines
      */
-    ProgressReporter(std::ostream      &out,
-                     bool               is_terminal,
-                     std::string        label,
-                     double             end_time,
-                     double             log_interval_s = 10.0)
-      : out(out)
-      , is_terminal(is_terminal)
-      , label(std::move(label))
-      , end_time(end_time)
-      , log_interval(log_interval_s)
-      , start(Clock::now())
-      , last_print(start)
+    ProgressReporter(std::ostream &out,
+                     bool          is_terminal,
+                     std::string   label,
+                     double        end_time,
+                     double        log_interval_s = 10.0)
+        : out(out)
+        , is_terminal(is_terminal)
+        , label(std::move(label))
+        , end_time(end_time)
+        , log_interval(log_interval_s)
+        , start(Clock::now())
+        , last_print(start)
     {}
 
     /** @brief Whether standard error is a terminal. */
@@ -69,8 +69,8 @@ namespace seepfail
       const double period = is_terminal ? 0.1 : log_interval;
       if (printed_once && since < period && time < end_time)
         return;
-      printed_once = true;
-      last_print   = now;
+      printed_once           = true;
+      last_print             = now;
       const std::string line = format(time, steps, seconds(now - start), note);
       if (is_terminal)
         out << '\r' << line << "\033[K" << std::flush;

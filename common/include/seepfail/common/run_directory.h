@@ -61,9 +61,9 @@ namespace seepfail
                  const std::string    &case_file,
                  const std::string    &version,
                  bool                  writer = true)
-      : directory(std::move(directory))
-      , writer(writer)
-      , start(std::chrono::steady_clock::now())
+        : directory(std::move(directory))
+        , writer(writer)
+        , start(std::chrono::steady_clock::now())
     {
       summary["case"]    = case_file;
       summary["version"] = version;
@@ -162,11 +162,11 @@ namespace seepfail
     void
     close(const std::string &status, const std::string &message)
     {
-      summary["status"]      = status;
-      summary["finished"]    = utc_timestamp();
-      summary["wall_time_s"] = std::chrono::duration<double>(
-                                 std::chrono::steady_clock::now() - start)
-                                 .count();
+      summary["status"]   = status;
+      summary["finished"] = utc_timestamp();
+      summary["wall_time_s"] =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start)
+          .count();
       if (!message.empty())
         summary["error"] = message;
       write_summary();
