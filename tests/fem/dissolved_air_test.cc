@@ -31,7 +31,11 @@ TEST(DissolvedAir, DoSaturationScalesWithPressureAsHenrysLaw)
   const double pv    = da::water_vapour_pressure(20.0);
   const double ratio = da::do_saturation(20.0, 2 * da::atmosphere) /
                        da::do_saturation(20.0, da::atmosphere);
-  EXPECT_NEAR(ratio, (2 * da::atmosphere - pv) / (da::atmosphere - pv), 1e-12);
+  // Linear up to the mole-fraction to mole-ratio conversion m/(1 - m),
+  // with m ~ 5e-6: a relative deviation of order m.
+  EXPECT_NEAR(ratio / ((2 * da::atmosphere - pv) / (da::atmosphere - pv)),
+              1.0,
+              2e-5);
 }
 
 TEST(DissolvedAir, IndexOfSupersaturationRoundTrips)
