@@ -1,13 +1,242 @@
-// Placeholder of the SPH entry point: replaced by the SPH solver.
+// Validation and the standalone run of an SPH case.
+#include <seepfail/common/progress.h>
 #include <seepfail/sph/case_description.h>
+#include <seepfail/sph/geometry.h>
+#include <seepfail/sph/output.h>
 
+#include <omp.h>
+
+#include <chrono>
+#include <cmath>
+#include <iostream>
+#include <sstream>
 #include <stdexcept>
 
 namespace seepfail::sph
 {
-  void
-  run_case(const CaseDescription &, RunDirectory &)
+  namespace
   {
-    throw std::runtime_error("the SPH solver is not built yet");
+    [[noreturn]] void
+    bad(const std::string &entry, const std::string &what)
+    {
+      throw std::runtime_error("SPH entry '" + entry + "': " + what);
+    }
+
+    std::string
+    box_text(const Box &b, unsigned int dim)
+    {
+      std::ostringstream s;
+      for (unsigned d = 0; d < dim; ++d)
+        s << (d ? "," : "") << b.lower[d];
+      s << " ; ";
+      for (unsigned d = 0; d < dim; ++d)
+        s << (d ? "," : "") << b.upper[d];
+      return s.str();
+    }
+
+    bool
+    box_inside(const Box &inner, const Box &outer, unsigned int dim)
+    {
+      for (unsigned d = 0; d < dim; ++d)
+        if (inner.lower[d] < outer.lower[d] - 1e-12 ||
+            inner.upper[d] > outer.upper[d] + 1e-12)
+          return false;
+      return true;
+    }
+  } // namespace
+
+  void
+  validate(const CaseDescription &c)
+  {
+    if (c.dim != 2 && c.dim != 3)
+      bad("Dimension", "must be 2 or 3");
+    if (!(c.dp > 0))
+      bad("Particle spacing", "must be positive");
+    if (!(c.h_factor >= 1.0 && c.h_factor <= 2.5))
+      bad("Smoothing length factor", "must lie in [1, 2.5]");
+    if (c.wall_layers * c.dp < 2.0 * c.h_factor * c.dp - 1e-12)
+      bad("Wall layers",
+          std::to_string(c.wall_layers) +
+            " layers do not cover the kernel support 2h = " +
+            std::to_string(2.0 * c.h_factor) + " dp");
+    for (unsigned d = 0; d < c.dim; ++d)
+      if (!(c.domain.upper[d] > c.domain.lower[d]))
+        bad("Domain", "upper corner must exceed the lower corner");
+    if (c.phases.empty())
+      bad("Phases", "at least one phase is needed");
+    for (const auto &f : c.fills)
+      {
+        bool known = false;
+        for (const auto &p : c.phases)
+          known = known || p.name == f.phase;
+        if (!known)
+          bad("Fill", "unknown phase '" + f.phase + "'");
+        if (f.shape == FillRegion::Shape::box)
+          {
+            if (!box_inside(f.box, c.domain, c.dim))
+              bad("Fill boxes",
+                  "box " + box_text(f.box, c.dim) +
+                    " is not inside the domain " + box_text(c.domain, c.dim));
+          }
+        else if (f.shape == FillRegion::Shape::polygon)
+          {
+            if (c.dim != 2)
+              bad("Fill polygons", "polygons are two-dimensional");
+            if (f.vertices.size() < 3)
+              bad("Fill polygons", "a polygon needs at least 3 vertices");
+            for (const auto &v : f.vertices)
+              for (unsigned d = 0; d < 2; ++d)
+                if (v[d] < c.domain.lower[d] || v[d] > c.domain.upper[d])
+                  bad("Fill polygons", "a vertex lies outside the domain");
+          }
+        else
+          {
+            if (!(f.radius > 0))
+              bad("Fill spheres", "radius must be positive");
+            for (unsigned d = 0; d < c.dim; ++d)
+              if (f.centre[d] - f.radius < c.domain.lower[d] ||
+                  f.centre[d] + f.radius > c.domain.upper[d])
+                bad("Fill spheres", "the sphere is not inside the domain");
+          }
+      }
+    if (!c.wall_polylines.empty() && c.dim != 2)
+      bad("Wall polylines", "polylines are two-dimensional");
+    for (const auto &l : c.wall_polylines)
+      if (l.size() < 2)
+        bad("Wall polylines", "a polyline needs at least 2 points");
+    for (const auto &b : c.pressure_boundaries)
+      {
+        if (b.times.empty() || b.times.size() != b.pressures.size())
+          bad("Pressure boundaries",
+              "the time and pressure tables must have the same length");
+        for (std::size_t k = 1; k < b.times.size(); ++k)
+          if (!(b.times[k] > b.times[k - 1]))
+            bad("Pressure boundaries", "times must increase");
+      }
+    if (!(c.end_time >= 0))
+      bad("End time", "must not be negative");
+    if (!(c.output_interval > 0))
+      bad("Output interval", "must be positive");
+    const auto &n = c.numerics;
+    if (n.density_model != "continuity" &&
+        n.density_model != "continuity with phase normalisation")
+      bad("Density model",
+          "'" + n.density_model +
+            "' (allowed: continuity, continuity with phase normalisation)");
+    if (n.pressure_gradient != "multiphase" &&
+        n.pressure_gradient != "symmetric")
+      bad("Pressure gradient",
+          "'" + n.pressure_gradient + "' (allowed: multiphase, symmetric)");
+    if (n.wall_condition != "no slip" && n.wall_condition != "free slip")
+      bad("Wall condition",
+          "'" + n.wall_condition + "' (allowed: no slip, free slip)");
+    if (!(n.beta_max >= 1.0))
+      bad("Beta max", "must be at least 1");
+    if (!(n.cfl > 0 && n.cfl <= 1))
+      bad("CFL number", "must lie in (0, 1]");
+  }
+
+  namespace
+  {
+    template <int dim>
+    void
+    run_dim(const CaseDescription &c, RunDirectory &run)
+    {
+      const auto  start = std::chrono::steady_clock::now();
+      Solver<dim> solver(solver_parameters<dim>(c),
+                         c.phases,
+                         build_particles<dim>(c));
+      if (!c.restart_file.empty())
+        solver.load_checkpoint(c.restart_file);
+      const auto initial = solver.diagnostics();
+
+      ParticleSnapshots<dim> snapshots(run);
+      DiagnosticsTable<dim>  table(run.file("sph_diagnostics.csv"), c.phases);
+      run.add_file("sph_diagnostics.csv",
+                   "time series: mass per phase, momentum, kinetic energy, "
+                   "time step, max speed, max density error");
+      ProgressReporter progress(std::cerr,
+                                ProgressReporter::stderr_is_terminal(),
+                                "sph",
+                                c.end_time);
+      std::size_t      fluid = 0;
+      for (const auto k : initial.phase_count)
+        fluid += k;
+      run.set_result("sph_particles_fluid", fluid);
+      run.set_result("sph_particles_total", solver.particles().size());
+      run.set_result("sph_threads", omp_get_max_threads());
+
+      auto output = [&]() {
+        if (c.write_snapshots)
+          snapshots.write(solver);
+        table.add(solver.diagnostics());
+      };
+      output();
+      double next_checkpoint = c.checkpoint_interval > 0
+                                 ? solver.time() + c.checkpoint_interval
+                                 : 1e300;
+      try
+        {
+          while (solver.time() < c.end_time * (1 - 1e-14))
+            {
+              const double k =
+                std::floor(solver.time() / c.output_interval + 1e-9) + 1;
+              const double target = std::min(c.end_time, k * c.output_interval);
+              solver.advance_to(target, [&]() {
+                std::ostringstream note;
+                note.precision(3);
+                note << "dt " << solver.time_step() << " s";
+                progress.update(solver.time(), solver.n_steps(), note.str());
+              });
+              output();
+              if (solver.time() >= next_checkpoint * (1 - 1e-12))
+                {
+                  solver.save_checkpoint(run.file("sph_checkpoint.bin"));
+                  run.add_file("sph_checkpoint.bin", "SPH restart state");
+                  next_checkpoint += c.checkpoint_interval;
+                }
+              run.checkpoint();
+            }
+        }
+      catch (const SphFailure &e)
+        {
+          progress.finish();
+          table.add(solver.diagnostics());
+          run.set_result("sph_failure", e.what());
+          run.set_result("sph_snapshots_kept", snapshots.n_snapshots());
+          throw;
+        }
+      progress.finish();
+      solver.save_checkpoint(run.file("sph_checkpoint.bin"));
+      run.add_file("sph_checkpoint.bin", "SPH restart state (end of run)");
+      const auto final = solver.diagnostics();
+      double     worst = 0;
+      for (std::size_t k = 0; k < final.phase_mass.size(); ++k)
+        if (initial.phase_mass[k] > 0)
+          worst =
+            std::max(worst,
+                     std::abs(final.phase_mass[k] / initial.phase_mass[k] -
+                              1.0));
+      const double wall =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start)
+          .count();
+      run.set_result("sph_end_time_s", solver.time());
+      run.set_result("sph_steps", solver.n_steps());
+      run.set_result("sph_mass_relative_error", worst);
+      run.set_result("sph_max_speed_m_per_s", final.max_speed);
+      run.set_result("sph_max_density_error", final.max_density_error);
+      run.set_result("sph_particle_steps_per_s",
+                     double(fluid) * double(solver.timings().steps) / wall);
+    }
+  } // namespace
+
+  void
+  run_case(const CaseDescription &description, RunDirectory &run)
+  {
+    validate(description);
+    if (description.dim == 2)
+      run_dim<2>(description, run);
+    else
+      run_dim<3>(description, run);
   }
 } // namespace seepfail::sph

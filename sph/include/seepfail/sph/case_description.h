@@ -1,16 +1,82 @@
 /**
  * @file case_description.h
  * @brief Plain description of a standalone SPH case (no deal.II types): the
- *        case file's SPH subsections are read into it by the coupling
- *        library, which owns the ParameterHandler.
+ *        case file's SPH subsection is read into it by the coupling
+ *        library, which owns the ParameterHandler
+ *        (coupling/sph_case_parameters.h documents the entries).
  */
 #ifndef SEEPFAIL_SPH_CASE_DESCRIPTION_H
 #define SEEPFAIL_SPH_CASE_DESCRIPTION_H
 
 #include <seepfail/common/run_directory.h>
+#include <seepfail/sph/materials.h>
+
+#include <array>
+#include <filesystem>
+#include <string>
+#include <vector>
 
 namespace seepfail::sph
 {
+  /** @brief A point in up to three dimensions [m] (z unused in 2D). */
+  using Point3 = std::array<double, 3>;
+
+  /** @brief An axis-aligned box [m]. */
+  struct Box
+  {
+    Point3 lower{0, 0, 0}; ///< lower corner [m]
+    Point3 upper{0, 0, 0}; ///< upper corner [m]
+  };
+
+  /** @brief A region filled with particles of one phase at spacing dp. */
+  struct FillRegion
+  {
+    /** @brief Shape of the region. */
+    enum class Shape
+    {
+      box,     ///< axis-aligned box
+      polygon, ///< closed polygon (2D)
+      sphere   ///< circle in 2D, sphere in 3D
+    };
+    std::string         phase = "water";    ///< phase name
+    Shape               shape = Shape::box; ///< shape
+    Box                 box{};              ///< the box (shape box)
+    std::vector<Point3> vertices;           ///< the polygon (shape polygon)
+    Point3              centre{0, 0, 0};    ///< centre (shape sphere) [m]
+    double              radius = 0;         ///< radius (shape sphere) [m]
+  };
+
+  /** @brief An open pressure boundary (see PressureBoundary). */
+  struct PressureBoundaryDescription
+  {
+    Box                 box{};          ///< region of the fixed particles
+    std::vector<double> times{0.0};     ///< table times [s]
+    std::vector<double> pressures{0.0}; ///< pressure at reference level [Pa]
+    double              reference_level = 0.0; ///< height of the table [m]
+    std::string         phase = "water"; ///< phase whose density gives the head
+  };
+
+  /** @brief Numerical options (see SolverParameters for the meaning). */
+  struct NumericsDescription
+  {
+    std::string  density_model          = "continuity with phase normalisation";
+    unsigned int normalisation_interval = 20;           ///< steps
+    std::string  pressure_gradient      = "multiphase"; ///< or "symmetric"
+    std::string  wall_condition         = "no slip";    ///< or "free slip"
+    double       beta_max               = 2.0;          ///< P3 eq. 2.7.2 [-]
+    double       av_alpha               = 0.02;         ///< Monaghan alpha [-]
+    double       av_beta                = 0.0;          ///< Monaghan beta [-]
+    double       xsph_epsilon           = 0.0;          ///< [-]
+    bool         variable_smoothing_length  = false;
+    bool         laminar_viscosity          = true;
+    double       cfl                        = 0.25; ///< [-]
+    double       force_coefficient          = 0.25; ///< [-]
+    double       min_time_step              = 1e-9; ///< [s]
+    double       max_time_step              = 1e-2; ///< [s]
+    double       background_pressure        = 0.0;  ///< [Pa]
+    bool         hydrostatic_initialisation = true;
+  };
+
   /** @brief Everything a standalone SPH run needs. */
   struct CaseDescription
   {
@@ -18,7 +84,47 @@ namespace seepfail::sph
     unsigned int dim = 2;
     /** @brief Simulated end time [s]. */
     double end_time = 1.0;
+    /** @brief Initial particle spacing dp [m]. */
+    double dp = 0.01;
+    /** @brief Smoothing length h = factor dp [-]. */
+    double h_factor = 1.3;
+    /** @brief Box the fluid must stay in; walls lie outside or inside. */
+    Box domain{{0, 0, 0}, {1, 1, 1}};
+    /** @brief Gravity [m/s^2]. */
+    Point3 gravity{0, -9.81, 0};
+    /** @brief Phase table; fills refer to it by name. */
+    std::vector<PhaseProperties> phases;
+    /** @brief Regions filled with fluid; a later region overrides an
+     *         earlier one where they overlap. */
+    std::vector<FillRegion> fills;
+    /** @brief Solid boxes; dummy particles fill their skin facing the
+     *         domain. */
+    std::vector<Box> wall_boxes;
+    /** @brief Wall polylines (2D): layers on the right of the direction of
+     *         travel, the fluid on the left. */
+    std::vector<std::vector<Point3>> wall_polylines;
+    /** @brief Layers of dummy particles (>= support 2h / dp). */
+    unsigned int wall_layers = 3;
+    /** @brief Open pressure boundaries. */
+    std::vector<PressureBoundaryDescription> pressure_boundaries;
+    /** @brief Numerical options. */
+    NumericsDescription numerics{};
+    /** @brief Simulated time between snapshots and diagnostics [s]. */
+    double output_interval = 0.01;
+    /** @brief Simulated time between checkpoints [s] (0: only at the end). */
+    double checkpoint_interval = 0.0;
+    /** @brief Whether to write HDF5 snapshots (diagnostics always). */
+    bool write_snapshots = true;
+    /** @brief Checkpoint to continue from (empty: start fresh). */
+    std::filesystem::path restart_file;
   };
+
+  /**
+   * @brief Check a description; throws std::runtime_error naming the entry
+   *        and what is allowed.
+   */
+  void
+  validate(const CaseDescription &description);
 
   /** @brief Run a standalone SPH case, writing into @p run. */
   void

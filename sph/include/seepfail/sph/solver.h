@@ -1,0 +1,274 @@
+/**
+ * @file solver.h
+ * @brief The weakly compressible multi-phase SPH solver (P3 ch. 2).
+ */
+#ifndef SEEPFAIL_SPH_SOLVER_H
+#define SEEPFAIL_SPH_SOLVER_H
+
+#include <seepfail/sph/materials.h>
+#include <seepfail/sph/neighbour_search.h>
+#include <seepfail/sph/particles.h>
+
+#include <filesystem>
+#include <functional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace seepfail::sph
+{
+  /** @brief How the density is obtained. */
+  enum class DensityModel : std::uint8_t
+  {
+    /** Continuity (P3 eq. 2.3.6) integrated in time, re-initialised every
+     *  few steps by the per-phase normalised summation (P3 eqs. 2.3.8-2.3.9):
+     *  a Shepard filter that sums over the particle's own phase only. */
+    continuity_with_phase_normalisation,
+    /** Continuity (P3 eq. 2.3.6) alone. */
+    continuity
+  };
+
+  /** @brief Form of the pressure term of the momentum equation. */
+  enum class PressureGradient : std::uint8_t
+  {
+    /** \f$ -\sum_j m_j (p_i/\rho_i^2 + p_j/\rho_j^2)\nabla_i W_{ij} \f$,
+     *  P3 eq. 2.3.14. */
+    symmetric,
+    /** \f$ -\sum_j m_j (p_i + p_j)/(\rho_i\rho_j)\nabla_i W_{ij} \f$
+     *  (Colagrossi & Landrini 2003): the same continuum term, robust at a
+     *  density ratio of 1000 because an air particle sees the water
+     *  neighbour through its volume, not its mass. */
+    multiphase
+  };
+
+  /** @brief Wall condition for the velocity (P3 2.7). */
+  enum class WallCondition : std::uint8_t
+  {
+    no_slip,  ///< v_aB = beta v_a (P3 eq. 2.7.1)
+    free_slip ///< only the normal part: v_aB = beta (v_a . n) n
+  };
+
+  /**
+   * @brief Open pressure boundary: the fixed particles of kind pressure in
+   *        this box carry a prescribed pressure
+   *        \f$ p(t) + \rho_0 g_\perp (z_{ref} - z) \f$ (a head), linear in
+   *        time between the table points; the coupling feeds it from the FEM.
+   */
+  template <int dim>
+  struct PressureBoundary
+  {
+    Vec<dim>            lower = Vec<dim>::Zero(); ///< box corner [m]
+    Vec<dim>            upper = Vec<dim>::Zero(); ///< box corner [m]
+    std::vector<double> times;       ///< table times [s], increasing
+    std::vector<double> pressures;   ///< pressure at the reference level [Pa]
+    double reference_level = 0.0;    ///< height of the table pressure [m]
+    double density         = 1000.0; ///< fluid density for the head [kg/m^3]
+
+    /** @brief Pressure at the reference level at time @p t [Pa]. */
+    double
+    pressure_at(double t) const;
+  };
+
+  /** @brief Numerical parameters of the solver (immutable during a run). */
+  template <int dim>
+  struct SolverParameters
+  {
+    Vec<dim> domain_lower = Vec<dim>::Zero(); ///< fluid must stay inside [m]
+    Vec<dim> domain_upper = Vec<dim>::Ones(); ///< [m]
+    Vec<dim> gravity      = Vec<dim>::Zero(); ///< body force [m/s^2]
+    double   dp           = 0.01;             ///< initial particle spacing [m]
+    double   h_factor     = 1.3;              ///< h = h_factor dp [-]
+    double   background_pressure = 0.0;       ///< p_b of all phases [Pa]
+    DensityModel density_model =
+      DensityModel::continuity_with_phase_normalisation;
+    unsigned int     normalisation_interval = 20; ///< steps between filters
+    PressureGradient pressure_gradient      = PressureGradient::multiphase;
+    WallCondition    wall_condition         = WallCondition::no_slip;
+    double           beta_max               = 2.0; ///< P3 eq. 2.7.2 [-]
+    ArtificialViscosityMonaghan1983 artificial_viscosity{};
+    double xsph_epsilon              = 0.0;   ///< XSPH epsilon [-], 0 = off
+    bool   variable_smoothing_length = false; ///< P3 eq. 2.9.1
+    bool   laminar_viscosity         = true;  ///< Morris term on/off
+    double cfl                 = 0.25;  ///< P3 eq. 2.6.2 acoustic coefficient
+    double force_coefficient   = 0.25;  ///< P3 eq. 2.6.2 acceleration coeff.
+    double viscous_coefficient = 0.125; ///< viscous diffusion limit coeff.
+    double max_time_step       = 1.0;   ///< [s]
+    double min_time_step       = 1e-12; ///< smaller stops the run [s]
+    bool   clamp_wall_pressure = true;  ///< wall p >= background
+    std::vector<PressureBoundary<dim>> pressure_boundaries;
+  };
+
+  /** @brief Wall time of the parts of a step, accumulated [s]. */
+  struct StepTimings
+  {
+    double        neighbour_search = 0; ///< sort by cell
+    double        density          = 0; ///< EOS, filter, wall pressure
+    double        forces           = 0; ///< pair loop
+    double        integration      = 0; ///< kicks, drift, dt, checks
+    unsigned long steps            = 0; ///< steps timed
+    unsigned long pairs            = 0; ///< interacting pairs (i,j), i!=j
+  };
+
+  /** @brief Global quantities of the particle system at one instant. */
+  template <int dim>
+  struct Diagnostics
+  {
+    double                   time = 0;    ///< [s]
+    unsigned long            step = 0;    ///< steps taken
+    double                   dt   = 0;    ///< time step [s]
+    std::vector<double>      phase_mass;  ///< mass per phase [kg]
+    std::vector<std::size_t> phase_count; ///< particles per phase
+    Vec<dim>                 momentum          = Vec<dim>::Zero(); ///< [kg m/s]
+    double                   kinetic_energy    = 0;                ///< [J]
+    double                   max_speed         = 0;                ///< [m/s]
+    double                   max_density_error = 0; ///< max |rho/rho0 - 1| [-]
+  };
+
+  /**
+   * @brief A run stopped by a physical or numerical failure; what() names
+   *        the step, time, particle and cause.
+   */
+  class SphFailure : public std::runtime_error
+  {
+  public:
+    /** @brief The failure with its message. */
+    explicit SphFailure(const std::string &what)
+        : std::runtime_error(what)
+    {}
+  };
+
+  /**
+   * @brief Weakly compressible SPH for several fluid phases with dummy
+   *        walls, integrated with the kick-drift-kick form of the seed's
+   *        leapfrog (P3 eq. 2.6.1) under the limits of P3 eq. 2.6.2.
+   *
+   * One step: half kick \f$ v^{n+1/2} = v^n + \Delta t/2\,a^n \f$;
+   * drift \f$ x^{n+1} = x^n + \Delta t (v^{n+1/2} + \delta v_{XSPH}) \f$;
+   * re-sort; \f$ \rho^{n+1} = \rho^n + \Delta t\,\dot\rho(x^{n+1},
+   * v^{n+1/2}) \f$ (continuity pass); pressures;
+   * pair loop for \f$ a^{n+1}, \dot\rho^{n+1} \f$; half kick; new
+   * \f$ \Delta t \f$; checks.  Every pair sum is gathered per particle, so a
+   * run is deterministic and a checkpointed run continues bitwise.
+   */
+  template <int dim>
+  class Solver
+  {
+  public:
+    /**
+     * @param parameters numerics
+     * @param phases     phase table (index = ParticleSet::phase)
+     * @param particles  initial particles (walls included)
+     */
+    Solver(SolverParameters<dim>        parameters,
+           std::vector<PhaseProperties> phases,
+           ParticleSet<dim>             particles);
+
+    /** @brief Take one time step. @throws SphFailure */
+    void
+    step();
+
+    /** @brief Step until time() >= @p end_time (the last step is shortened
+     *         to land on it); @p after_step is called after each step. */
+    void
+    advance_to(double end_time, const std::function<void()> &after_step = {});
+
+    /** @brief Simulated time [s]. */
+    double
+    time() const
+    {
+      return t;
+    }
+    /** @brief Steps taken. */
+    unsigned long
+    n_steps() const
+    {
+      return steps;
+    }
+    /** @brief Next time step [s]. */
+    double
+    time_step() const
+    {
+      return dt;
+    }
+    /** @brief The particles (sorted by cell). */
+    const ParticleSet<dim> &
+    particles() const
+    {
+      return ps;
+    }
+    /** @brief The phase table. */
+    const std::vector<PhaseProperties> &
+    phases() const
+    {
+      return phase_table;
+    }
+    /** @brief Parameters. */
+    const SolverParameters<dim> &
+    parameters() const
+    {
+      return prm;
+    }
+    /** @brief Accumulated timings. */
+    const StepTimings &
+    timings() const
+    {
+      return timing;
+    }
+    /** @brief Reset the accumulated timings. */
+    void
+    reset_timings()
+    {
+      timing = StepTimings{};
+    }
+    /** @brief Global diagnostics now. */
+    Diagnostics<dim>
+    diagnostics() const;
+
+    /** @brief Bytes per particle of the particle arrays and the grid. */
+    double
+    bytes_per_particle() const;
+
+    /** @brief Write the complete state (binary, atomic). */
+    void
+    save_checkpoint(const std::filesystem::path &file) const;
+    /** @brief Replace the state by a checkpoint written by the same case. */
+    void
+    load_checkpoint(const std::filesystem::path &file);
+
+  private:
+    void
+    sort_particles();
+    void
+    update_pressure();
+    void
+    continuity(double step_dt);
+    void
+    normalise_density();
+    void
+    wall_pressure();
+    template <bool variable_h>
+    void
+    interactions();
+    void
+    compute_time_step();
+    void
+    check_state(const char *stage) const;
+    [[noreturn]] void
+    fail(const std::string &what, std::size_t particle) const;
+
+    SolverParameters<dim>        prm;
+    std::vector<PhaseProperties> phase_table;
+    ParticleSet<dim>             ps;
+    CellGrid<dim>                grid;
+    std::vector<double>          sound_speed;      ///< per phase [m/s]
+    std::vector<double>          pressure_of_wall; ///< scratch
+    double                       t     = 0;
+    double                       dt    = 0;
+    unsigned long                steps = 0;
+    double                       h_max = 0;
+    StepTimings                  timing;
+    mutable std::vector<double>  thread_scratch;
+  };
+} // namespace seepfail::sph
+
+#endif

@@ -1,0 +1,105 @@
+// Binary checkpoints of the complete solver state (bitwise restart).
+#include <seepfail/common/atomic_file.h>
+#include <seepfail/sph/solver.h>
+
+#include <cstring>
+#include <fstream>
+
+namespace seepfail::sph
+{
+  namespace
+  {
+    constexpr char magic[16] = "SEEPFAIL-SPH-C1";
+
+    template <typename T>
+    void
+    put(std::ostream &out, const T &value)
+    {
+      out.write(reinterpret_cast<const char *>(&value), sizeof(T));
+    }
+
+    template <typename T>
+    void
+    get(std::istream &in, T &value, const std::filesystem::path &file)
+    {
+      in.read(reinterpret_cast<char *>(&value), sizeof(T));
+      if (!in)
+        throw std::runtime_error("checkpoint '" + file.string() +
+                                 "' is truncated");
+    }
+  } // namespace
+
+  template <int dim>
+  void
+  Solver<dim>::save_checkpoint(const std::filesystem::path &file) const
+  {
+    auto &particles = const_cast<ParticleSet<dim> &>(ps);
+    write_file_atomically(file, [&](std::ostream &out) {
+      out.write(magic, sizeof(magic));
+      put(out, std::int32_t(dim));
+      put(out, std::uint64_t(ps.size()));
+      put(out, t);
+      put(out, dt);
+      put(out, std::uint64_t(steps));
+      particles.for_each_array([&](auto &array) {
+        using T = typename std::decay_t<decltype(array)>::value_type;
+        put(out, std::uint64_t(array.size()));
+        out.write(reinterpret_cast<const char *>(array.data()),
+                  std::streamsize(array.size() * sizeof(T)));
+      });
+    });
+  }
+
+  template <int dim>
+  void
+  Solver<dim>::load_checkpoint(const std::filesystem::path &file)
+  {
+    std::ifstream in(file, std::ios::binary);
+    if (!in)
+      throw std::runtime_error("cannot open checkpoint '" + file.string() +
+                               "'");
+    char head[sizeof(magic)];
+    in.read(head, sizeof(head));
+    if (!in || std::memcmp(head, magic, sizeof(magic)) != 0)
+      throw std::runtime_error("'" + file.string() +
+                               "' is not an SPH checkpoint");
+    std::int32_t  d;
+    std::uint64_t n, s;
+    get(in, d, file);
+    get(in, n, file);
+    if (d != dim || n != ps.size())
+      throw std::runtime_error(
+        "checkpoint '" + file.string() + "' holds " + std::to_string(n) +
+        " particles in " + std::to_string(d) + "D, the case has " +
+        std::to_string(ps.size()) + " in " + std::to_string(dim) + "D");
+    get(in, t, file);
+    get(in, dt, file);
+    get(in, s, file);
+    steps = s;
+    ps.for_each_array([&](auto &array) {
+      using T = typename std::decay_t<decltype(array)>::value_type;
+      std::uint64_t size;
+      get(in, size, file);
+      if (size != n)
+        throw std::runtime_error("checkpoint '" + file.string() +
+                                 "' is inconsistent");
+      array.resize(size);
+      in.read(reinterpret_cast<char *>(array.data()),
+              std::streamsize(size * sizeof(T)));
+      if (!in)
+        throw std::runtime_error("checkpoint '" + file.string() +
+                                 "' is truncated");
+    });
+    // The grid's cell table must match the stored order.
+    sort_particles();
+  }
+
+  template void
+  Solver<2>::save_checkpoint(const std::filesystem::path &) const;
+  template void
+  Solver<3>::save_checkpoint(const std::filesystem::path &) const;
+  template void
+  Solver<2>::load_checkpoint(const std::filesystem::path &);
+  template void
+  Solver<3>::load_checkpoint(const std::filesystem::path &);
+} // namespace seepfail::sph

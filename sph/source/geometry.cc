@@ -1,0 +1,332 @@
+// Particles of a case on the lattice of spacing dp.
+#include <seepfail/sph/geometry.h>
+#include <seepfail/sph/kernel.h>
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <stdexcept>
+
+namespace seepfail::sph
+{
+  namespace
+  {
+    template <int dim>
+    Vec<dim>
+    to_vec(const Point3 &p)
+    {
+      Vec<dim> v;
+      for (int d = 0; d < dim; ++d)
+        v[d] = p[d];
+      return v;
+    }
+
+    template <int dim>
+    bool
+    in_box(const Box &b, const Vec<dim> &x)
+    {
+      for (int d = 0; d < dim; ++d)
+        if (x[d] < b.lower[d] || x[d] > b.upper[d])
+          return false;
+      return true;
+    }
+
+    bool
+    in_polygon(const std::vector<Point3> &poly, const double x, const double y)
+    {
+      bool              inside = false;
+      const std::size_t n      = poly.size();
+      for (std::size_t i = 0, j = n - 1; i < n; j = i++)
+        {
+          const double xi = poly[i][0], yi = poly[i][1];
+          const double xj = poly[j][0], yj = poly[j][1];
+          if ((yi > y) != (yj > y) && x < (xj - xi) * (y - yi) / (yj - yi) + xi)
+            inside = !inside;
+        }
+      return inside;
+    }
+
+    template <int dim>
+    bool
+    in_fill(const FillRegion &f, const Vec<dim> &x)
+    {
+      switch (f.shape)
+        {
+          case FillRegion::Shape::box:
+            return in_box<dim>(f.box, x);
+          case FillRegion::Shape::polygon:
+            return in_polygon(f.vertices, x[0], x[1]);
+          case FillRegion::Shape::sphere:
+            return (x - to_vec<dim>(f.centre)).norm() <= f.radius;
+        }
+      return false;
+    }
+  } // namespace
+
+  std::uint8_t
+  phase_index(const CaseDescription &description,
+              const std::string     &name,
+              const std::string     &entry)
+  {
+    std::string known;
+    for (std::size_t k = 0; k < description.phases.size(); ++k)
+      {
+        if (description.phases[k].name == name)
+          return static_cast<std::uint8_t>(k);
+        known += (k ? ", " : "") + description.phases[k].name;
+      }
+    throw std::runtime_error("SPH entry '" + entry + "': unknown phase '" +
+                             name + "' (known: " + known + ")");
+  }
+
+  template <int dim>
+  ParticleSet<dim>
+  build_particles(const CaseDescription &c)
+  {
+    const double   dp     = c.dp;
+    const double   h      = c.h_factor * dp;
+    const int      layers = static_cast<int>(c.wall_layers);
+    const Vec<dim> origin = to_vec<dim>(c.domain.lower);
+    const Vec<dim> top    = to_vec<dim>(c.domain.upper);
+    double         vol    = 1;
+    for (int d = 0; d < dim; ++d)
+      vol *= dp;
+    const double rho_wall = c.phases.front().rho0;
+
+    auto free_space = [&](const Vec<dim> &x) {
+      for (int d = 0; d < dim; ++d)
+        if (x[d] < origin[d] || x[d] > top[d])
+          return false;
+      for (const auto &b : c.wall_boxes)
+        if (in_box<dim>(b, x))
+          return false;
+      for (const auto &b : c.pressure_boundaries)
+        if (in_box<dim>(b.box, x))
+          return false;
+      return true;
+    };
+
+    // Lattice over the domain widened by the wall skin.
+    std::array<long, 3> lo{0, 0, 0}, hi{0, 0, 0};
+    for (int d = 0; d < dim; ++d)
+      {
+        lo[d] = -layers - 1;
+        hi[d] =
+          static_cast<long>(std::ceil((top[d] - origin[d]) / dp)) + layers + 1;
+      }
+    std::vector<std::uint8_t> fluid_phase_of_point;
+    ParticleSet<dim>          ps;
+    struct Column
+    {
+      std::vector<std::pair<double, std::size_t>> points; // height, index
+    };
+    std::map<std::array<long, 2>, Column> columns;
+
+    std::vector<std::uint8_t> fill_phase(c.fills.size());
+    for (std::size_t f = 0; f < c.fills.size(); ++f)
+      fill_phase[f] = phase_index(c, c.fills[f].phase, "Fill");
+    std::vector<std::uint8_t> pressure_phase(c.pressure_boundaries.size());
+    for (std::size_t b = 0; b < c.pressure_boundaries.size(); ++b)
+      pressure_phase[b] =
+        phase_index(c, c.pressure_boundaries[b].phase, "Pressure boundaries");
+
+    std::array<long, 3> k{0, 0, 0};
+    for (k[2] = (dim == 3 ? lo[2] : 0); k[2] <= (dim == 3 ? hi[2] : 0); ++k[2])
+      for (k[1] = lo[1]; k[1] <= hi[1]; ++k[1])
+        for (k[0] = lo[0]; k[0] <= hi[0]; ++k[0])
+          {
+            Vec<dim> x;
+            for (int d = 0; d < dim; ++d)
+              x[d] = origin[d] + (k[d] + 0.5) * dp;
+            if (free_space(x))
+              {
+                int phase = -1;
+                for (std::size_t f = 0; f < c.fills.size(); ++f)
+                  if (in_fill<dim>(c.fills[f], x))
+                    phase = fill_phase[f];
+                if (phase < 0)
+                  continue;
+                const double rho0 = c.phases[phase].rho0;
+                ps.add(x,
+                       ParticleKind::fluid,
+                       std::uint8_t(phase),
+                       rho0 * vol,
+                       rho0,
+                       h);
+                columns[{k[0], dim == 3 ? k[1] : 0}].points.push_back(
+                  {x[dim - 1], ps.size() - 1});
+                continue;
+              }
+            bool in_pressure = false;
+            for (std::size_t b = 0; b < c.pressure_boundaries.size(); ++b)
+              if (in_box<dim>(c.pressure_boundaries[b].box, x) &&
+                  !std::any_of(c.wall_boxes.begin(),
+                               c.wall_boxes.end(),
+                               [&](const Box &w) { return in_box<dim>(w, x); }))
+                {
+                  const double rho0 = c.phases[pressure_phase[b]].rho0;
+                  ps.add(x,
+                         ParticleKind::pressure,
+                         pressure_phase[b],
+                         rho0 * vol,
+                         rho0,
+                         h);
+                  in_pressure = true;
+                  break;
+                }
+            if (in_pressure)
+              continue;
+            bool in_wall = false;
+            for (const auto &b : c.wall_boxes)
+              in_wall = in_wall || in_box<dim>(b, x);
+            if (!in_wall)
+              continue;
+            // Nearest free lattice point within the skin.
+            double             best   = 1e300;
+            Vec<dim>           best_x = x;
+            std::array<int, 3> o{0, 0, 0};
+            for (o[2] = (dim == 3 ? -layers : 0);
+                 o[2] <= (dim == 3 ? layers : 0);
+                 ++o[2])
+              for (o[1] = -layers; o[1] <= layers; ++o[1])
+                for (o[0] = -layers; o[0] <= layers; ++o[0])
+                  {
+                    Vec<dim> y;
+                    for (int d = 0; d < dim; ++d)
+                      y[d] = x[d] + o[d] * dp;
+                    const double dist = (y - x).norm();
+                    if (dist < best && dist <= (layers + 0.01) * dp &&
+                        free_space(y))
+                      {
+                        best   = dist;
+                        best_x = y;
+                      }
+                  }
+            if (best > 1e299)
+              continue;
+            ps.add(x,
+                   ParticleKind::wall,
+                   no_phase,
+                   rho_wall * vol,
+                   rho_wall,
+                   h);
+            ps.normal.back() = (best_x - x) / best;
+            ps.depth.back()  = best - 0.5 * dp;
+          }
+
+    if constexpr (dim == 2)
+      for (const auto &line : c.wall_polylines)
+        for (std::size_t s = 0; s + 1 < line.size(); ++s)
+          {
+            const Vec<dim> a = to_vec<dim>(line[s]),
+                           b = to_vec<dim>(line[s + 1]);
+            const double L   = (b - a).norm();
+            if (L <= 0)
+              continue;
+            const Vec<dim> t = (b - a) / L;
+            const Vec<dim> n(-t[1], t[0]); // fluid on the left
+            const long     n_along = std::max(1l, std::lround(L / dp));
+            const double   ds      = L / n_along;
+            for (long q = 0; q < n_along; ++q)
+              for (int l = 0; l < layers; ++l)
+                {
+                  const Vec<dim> x =
+                    a + (q + 0.5) * ds * t - (l + 0.5) * dp * n;
+                  ps.add(x,
+                         ParticleKind::wall,
+                         no_phase,
+                         rho_wall * vol,
+                         rho_wall,
+                         h);
+                  ps.normal.back() = n;
+                  ps.depth.back()  = (l + 0.5) * dp;
+                }
+          }
+
+    // Hydrostatic initial density: weight of the column above (gravity along
+    // the last axis), each phase through its own equation of state.
+    const double g  = std::abs(c.gravity[dim - 1]);
+    const double pb = c.numerics.background_pressure;
+    if (c.numerics.hydrostatic_initialisation && g > 0)
+      for (auto &[key, col] : columns)
+        {
+          auto &pts = col.points;
+          std::sort(pts.begin(), pts.end(), [](const auto &p, const auto &q) {
+            return p.first > q.first;
+          });
+          double p_gauge = 0, z_prev = 0, rho_prev = 0;
+          for (std::size_t q = 0; q < pts.size(); ++q)
+            {
+              const std::size_t i  = pts[q].second;
+              const auto       &ph = c.phases[ps.phase[i]];
+              const double      z  = pts[q].first;
+              if (q == 0 || z_prev - z > 1.5 * dp)
+                p_gauge = 0.5 * dp * ph.rho0 * g, rho_prev = ph.rho0;
+              else
+                p_gauge += 0.5 * (rho_prev + ph.rho0) * g * (z_prev - z);
+              ps.rho[i] = ph.density(pb + p_gauge, pb);
+              rho_prev  = ph.rho0;
+              z_prev    = z;
+            }
+        }
+    for (std::size_t i = 0; i < ps.size(); ++i)
+      ps.id[i] = static_cast<std::uint32_t>(i);
+    return ps;
+  }
+
+  template <int dim>
+  SolverParameters<dim>
+  solver_parameters(const CaseDescription &c)
+  {
+    SolverParameters<dim> p;
+    p.domain_lower               = to_vec<dim>(c.domain.lower);
+    p.domain_upper               = to_vec<dim>(c.domain.upper);
+    p.gravity                    = to_vec<dim>(c.gravity);
+    p.dp                         = c.dp;
+    p.h_factor                   = c.h_factor;
+    const auto &n                = c.numerics;
+    p.background_pressure        = n.background_pressure;
+    p.density_model              = n.density_model == "continuity"
+                                     ? DensityModel::continuity
+                                     : DensityModel::continuity_with_phase_normalisation;
+    p.normalisation_interval     = n.normalisation_interval;
+    p.pressure_gradient          = n.pressure_gradient == "symmetric"
+                                     ? PressureGradient::symmetric
+                                     : PressureGradient::multiphase;
+    p.wall_condition             = n.wall_condition == "free slip"
+                                     ? WallCondition::free_slip
+                                     : WallCondition::no_slip;
+    p.beta_max                   = n.beta_max;
+    p.artificial_viscosity.alpha = n.av_alpha;
+    p.artificial_viscosity.beta  = n.av_beta;
+    p.xsph_epsilon               = n.xsph_epsilon;
+    p.variable_smoothing_length  = n.variable_smoothing_length;
+    p.laminar_viscosity          = n.laminar_viscosity;
+    p.cfl                        = n.cfl;
+    p.force_coefficient          = n.force_coefficient;
+    p.min_time_step              = n.min_time_step;
+    p.max_time_step              = n.max_time_step;
+    for (const auto &b : c.pressure_boundaries)
+      {
+        PressureBoundary<dim> pbnd;
+        pbnd.lower           = to_vec<dim>(b.box.lower);
+        pbnd.upper           = to_vec<dim>(b.box.upper);
+        pbnd.times           = b.times;
+        pbnd.pressures       = b.pressures;
+        pbnd.reference_level = b.reference_level;
+        pbnd.density =
+          c.phases[phase_index(c, b.phase, "Pressure boundaries")].rho0;
+        p.pressure_boundaries.push_back(pbnd);
+      }
+    return p;
+  }
+
+  template ParticleSet<2>
+  build_particles<2>(const CaseDescription &);
+  template ParticleSet<3>
+  build_particles<3>(const CaseDescription &);
+  template SolverParameters<2>
+  solver_parameters<2>(const CaseDescription &);
+  template SolverParameters<3>
+  solver_parameters<3>(const CaseDescription &);
+} // namespace seepfail::sph

@@ -1,0 +1,163 @@
+// Cell-linked list and counting sort by cell.
+#include <seepfail/sph/neighbour_search.h>
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace seepfail::sph
+{
+  template <int dim>
+  void
+  CellGrid<dim>::setup(const Vec<dim> &lower,
+                       const Vec<dim> &upper,
+                       const double    cell_size)
+  {
+    if (!(cell_size > 0))
+      throw std::invalid_argument("cell size must be positive");
+    inv_cell = 1.0 / cell_size;
+    // One ghost layer on each side plus one so that row +- 1 stays inside.
+    origin            = lower - Vec<dim>::Constant(cell_size);
+    std::size_t total = 1;
+    for (int d = 0; d < dim; ++d)
+      {
+        n[d] = static_cast<std::uint32_t>(
+                 std::ceil((upper[d] - lower[d]) * inv_cell)) +
+               3;
+        total *= n[d];
+      }
+    if (total > 400000000u)
+      throw std::runtime_error("neighbour grid of " + std::to_string(total) +
+                               " cells is too large: check the domain");
+    start.assign(total + 1, 0);
+    count.assign(total, 0);
+  }
+
+  template <int dim>
+  template <typename T>
+  std::vector<T> &
+  CellGrid<dim>::scratch_for()
+  {
+    if constexpr (std::is_same_v<T, Vec<dim>>)
+      return scratch_vec;
+    else if constexpr (std::is_same_v<T, double>)
+      return scratch_double;
+    else if constexpr (std::is_same_v<T, std::uint32_t>)
+      return scratch_u32;
+    else if constexpr (std::is_same_v<T, std::uint8_t>)
+      return scratch_u8;
+    else
+      return scratch_kind;
+  }
+
+  template <int dim>
+  void
+  CellGrid<dim>::sort(ParticleSet<dim> &particles)
+  {
+    const std::size_t n_particles = particles.size();
+    cell.resize(n_particles);
+    scratch_cell.resize(n_particles);
+    order.resize(n_particles);
+    const Vec<dim> *x = particles.x.data();
+#pragma omp parallel for schedule(static) if (n_particles > 4096)
+    for (std::size_t i = 0; i < n_particles; ++i)
+      scratch_cell[i] = cell_of(x[i]);
+
+    // Stable counting sort: serial, O(N + cells), deterministic.
+    std::fill(count.begin(), count.end(), 0u);
+    for (std::size_t i = 0; i < n_particles; ++i)
+      ++count[scratch_cell[i]];
+    std::uint32_t sum = 0;
+    for (std::size_t c = 0; c < count.size(); ++c)
+      {
+        start[c] = sum;
+        sum += count[c];
+        count[c] = start[c];
+      }
+    start[count.size()] = sum;
+    for (std::size_t i = 0; i < n_particles; ++i)
+      {
+        const std::uint32_t dst = count[scratch_cell[i]]++;
+        order[dst]              = static_cast<std::uint32_t>(i);
+        cell[dst]               = scratch_cell[i];
+      }
+
+    particles.for_each_array([&](auto &array) {
+      using T   = typename std::decay_t<decltype(array)>::value_type;
+      auto &tmp = scratch_for<T>();
+      tmp.resize(n_particles);
+      const T             *src = array.data();
+      T                   *dst = tmp.data();
+      const std::uint32_t *o   = order.data();
+#pragma omp parallel for schedule(static) if (n_particles > 4096)
+      for (std::size_t i = 0; i < n_particles; ++i)
+        dst[i] = src[o[i]];
+      array.swap(tmp);
+    });
+  }
+
+  template <int dim>
+  double
+  CellGrid<dim>::bytes_per_particle(const std::size_t n_particles) const
+  {
+    if (n_particles == 0)
+      return 0;
+    const double b =
+      (start.capacity() + count.capacity() + cell.capacity() +
+       order.capacity() + scratch_cell.capacity() + scratch_u32.capacity()) *
+        4.0 +
+      scratch_vec.capacity() * sizeof(Vec<dim>) +
+      scratch_double.capacity() * 8.0 + scratch_u8.capacity() +
+      scratch_kind.capacity();
+    return b / double(n_particles);
+  }
+
+  template <int dim>
+  std::vector<std::vector<std::uint32_t>>
+  brute_force_neighbours(const ParticleSet<dim> &particles, const double radius)
+  {
+    const std::size_t                       n = particles.size();
+    std::vector<std::vector<std::uint32_t>> result(n);
+    const double                            r2 = radius * radius;
+    for (std::size_t i = 0; i < n; ++i)
+      for (std::size_t j = 0; j < n; ++j)
+        if (i != j && (particles.x[i] - particles.x[j]).squaredNorm() < r2)
+          result[i].push_back(static_cast<std::uint32_t>(j));
+    return result;
+  }
+
+  template <int dim>
+  std::vector<std::vector<std::uint32_t>>
+  grid_neighbours(const ParticleSet<dim> &particles,
+                  const CellGrid<dim>    &grid,
+                  const double            radius)
+  {
+    const std::size_t                                 n = particles.size();
+    std::vector<std::vector<std::uint32_t>>           result(n);
+    const double                                      r2 = radius * radius;
+    std::array<std::uint32_t, 2 * (dim == 2 ? 3 : 9)> ranges;
+    for (std::size_t i = 0; i < n; ++i)
+      {
+        grid.neighbour_ranges(grid.particle_cell(i), ranges);
+        for (std::size_t k = 0; k < ranges.size(); k += 2)
+          for (std::uint32_t j = ranges[k]; j < ranges[k + 1]; ++j)
+            if (j != i && (particles.x[i] - particles.x[j]).squaredNorm() < r2)
+              result[i].push_back(j);
+        std::sort(result[i].begin(), result[i].end());
+      }
+    return result;
+  }
+
+  template std::vector<ParticleKind> &
+  CellGrid<2>::scratch_for<ParticleKind>();
+  template class CellGrid<2>;
+  template class CellGrid<3>;
+  template std::vector<std::vector<std::uint32_t>>
+  brute_force_neighbours(const ParticleSet<2> &, double);
+  template std::vector<std::vector<std::uint32_t>>
+  brute_force_neighbours(const ParticleSet<3> &, double);
+  template std::vector<std::vector<std::uint32_t>>
+  grid_neighbours(const ParticleSet<2> &, const CellGrid<2> &, double);
+  template std::vector<std::vector<std::uint32_t>>
+  grid_neighbours(const ParticleSet<3> &, const CellGrid<3> &, double);
+} // namespace seepfail::sph

@@ -1,0 +1,648 @@
+// The multi-phase WCSPH solver: step, pair loop, wall pressure, checks.
+#include <seepfail/sph/kernel.h>
+#include <seepfail/sph/solver.h>
+
+#include <omp.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <sstream>
+
+namespace seepfail::sph
+{
+  namespace
+  {
+    // Below this many particles a step is too short for threads to pay.
+    constexpr std::size_t parallel_threshold = 4096;
+
+    double
+    now()
+    {
+      return std::chrono::duration<double>(
+               std::chrono::steady_clock::now().time_since_epoch())
+        .count();
+    }
+  } // namespace
+
+  template <int dim>
+  double
+  PressureBoundary<dim>::pressure_at(const double time) const
+  {
+    if (times.empty())
+      return 0.0;
+    if (time <= times.front())
+      return pressures.front();
+    if (time >= times.back())
+      return pressures.back();
+    const auto   it = std::upper_bound(times.begin(), times.end(), time);
+    const auto   k  = static_cast<std::size_t>(it - times.begin());
+    const double w  = (time - times[k - 1]) / (times[k] - times[k - 1]);
+    return (1 - w) * pressures[k - 1] + w * pressures[k];
+  }
+
+  template <int dim>
+  Solver<dim>::Solver(SolverParameters<dim>        parameters,
+                      std::vector<PhaseProperties> phases,
+                      ParticleSet<dim>             particles)
+      : prm(std::move(parameters))
+      , phase_table(std::move(phases))
+      , ps(std::move(particles))
+  {
+    if (phase_table.empty() || phase_table.size() >= no_phase)
+      throw std::invalid_argument("SPH: need between 1 and 254 phases");
+    for (const auto &ph : phase_table)
+      sound_speed.push_back(ph.sound_speed());
+    // Bounding box of the domain and of every particle (walls may lie
+    // outside the fluid domain).
+    Vec<dim> lower = prm.domain_lower, upper = prm.domain_upper;
+    double   h0max = 0;
+    for (std::size_t i = 0; i < ps.size(); ++i)
+      {
+        lower = lower.cwiseMin(ps.x[i]);
+        upper = upper.cwiseMax(ps.x[i]);
+        h0max = std::max(h0max, ps.h0[i]);
+        if (ps.kind[i] == ParticleKind::fluid &&
+            ps.phase[i] >= phase_table.size())
+          throw std::invalid_argument("SPH: particle with unknown phase");
+      }
+    if (h0max <= 0)
+      h0max = prm.h_factor * prm.dp;
+    // With a variable h the grid allows h to grow by 25 % (the check in
+    // step() stops a run that goes beyond).
+    h_max = prm.variable_smoothing_length ? 1.25 * h0max : h0max;
+    grid.setup(lower, upper, CubicSplineKernel<dim>::support(h_max));
+
+    sort_particles();
+    continuity(0.0);
+    update_pressure();
+    wall_pressure();
+    if (prm.variable_smoothing_length)
+      interactions<true>();
+    else
+      interactions<false>();
+    compute_time_step();
+    reset_timings();
+  }
+
+  template <int dim>
+  void
+  Solver<dim>::sort_particles()
+  {
+    grid.sort(ps);
+  }
+
+  template <int dim>
+  void
+  Solver<dim>::update_pressure()
+  {
+    const std::size_t n     = ps.size();
+    const double      pb    = prm.background_pressure;
+    const double      t_now = t;
+#pragma omp parallel for schedule(static) if (n > parallel_threshold)
+    for (std::size_t i = 0; i < n; ++i)
+      if (ps.kind[i] == ParticleKind::fluid)
+        ps.p[i] = phase_table[ps.phase[i]].pressure(ps.rho[i], pb);
+    if (prm.pressure_boundaries.empty())
+      return;
+    const double g = prm.gravity.norm();
+    for (const auto &b : prm.pressure_boundaries)
+      {
+        const double p_ref = b.pressure_at(t_now);
+        for (std::size_t i = 0; i < n; ++i)
+          if (ps.kind[i] == ParticleKind::pressure &&
+              (ps.x[i].array() >= b.lower.array()).all() &&
+              (ps.x[i].array() <= b.upper.array()).all())
+            ps.p[i] =
+              p_ref + b.density * g * (b.reference_level - ps.x[i][dim - 1]);
+      }
+  }
+
+  template <int dim>
+  void
+  Solver<dim>::normalise_density()
+  {
+    // Per-phase normalised summation, P3 eqs. 2.3.8-2.3.9.
+    using K             = CubicSplineKernel<dim>;
+    const std::size_t n = ps.size();
+    thread_scratch.resize(n);
+    double *rho_new = thread_scratch.data();
+#pragma omp parallel for schedule(static) if (n > parallel_threshold)
+    for (std::size_t i = 0; i < n; ++i)
+      {
+        if (ps.kind[i] != ParticleKind::fluid)
+          {
+            rho_new[i] = ps.rho[i];
+            continue;
+          }
+        std::array<std::uint32_t, 2 * (dim == 2 ? 3 : 9)> ranges;
+        grid.neighbour_ranges(grid.particle_cell(i), ranges);
+        const auto     phase_i = ps.phase[i];
+        const Vec<dim> xi      = ps.x[i];
+        double         num = 0, den = 0;
+        for (std::size_t k = 0; k < ranges.size(); k += 2)
+          for (std::uint32_t j = ranges[k]; j < ranges[k + 1]; ++j)
+            {
+              if (ps.kind[j] != ParticleKind::fluid || ps.phase[j] != phase_i)
+                continue;
+              const double hij = 0.5 * (ps.h[i] + ps.h[j]);
+              const double r2  = (xi - ps.x[j]).squaredNorm();
+              if (r2 >= 4 * hij * hij)
+                continue;
+              const double w = K::value(std::sqrt(r2), hij);
+              num += ps.m[j] * w;
+              den += ps.m[j] / ps.rho[j] * w;
+            }
+        rho_new[i] = den > 0 ? num / den : ps.rho[i];
+      }
+    ps.rho.swap(thread_scratch);
+  }
+
+  template <int dim>
+  void
+  Solver<dim>::continuity(const double step_dt)
+  {
+    // P3 eq. 2.3.6 in volume form, d rho_i/dt = rho_i sum_j V_j v_ij .
+    // grad_i W_ij, over all neighbours (other phases through their volume,
+    // walls at rest), evaluated with the positions after the drift and the
+    // half-step velocity that moved them: the density then stays in step
+    // with the particle positions (the leapfrog of P3 eq. 2.6.1).
+    using K             = CubicSplineKernel<dim>;
+    const std::size_t n = ps.size();
+#pragma omp parallel for schedule(dynamic, 128) if (n > parallel_threshold)
+    for (std::size_t i = 0; i < n; ++i)
+      {
+        if (ps.kind[i] != ParticleKind::fluid)
+          {
+            ps.drho[i] = 0;
+            continue;
+          }
+        std::array<std::uint32_t, 2 * (dim == 2 ? 3 : 9)> ranges;
+        grid.neighbour_ranges(grid.particle_cell(i), ranges);
+        const Vec<dim> xi  = ps.x[i];
+        const Vec<dim> vi  = ps.v[i];
+        const double   hi  = ps.h[i];
+        double         sum = 0;
+        for (std::size_t k = 0; k < ranges.size(); k += 2)
+          for (std::uint32_t j = ranges[k]; j < ranges[k + 1]; ++j)
+            {
+              const Vec<dim> rij = xi - ps.x[j];
+              const double   r2  = rij.squaredNorm();
+              const double   hij = 0.5 * (hi + ps.h[j]);
+              if (r2 >= 4.0 * hij * hij || j == i || r2 < 1e-24 * hij * hij)
+                continue;
+              const double   r = std::sqrt(r2);
+              const double   F = K::derivative(r, hij) / r;
+              const Vec<dim> vij =
+                ps.kind[j] == ParticleKind::fluid ? Vec<dim>(vi - ps.v[j]) : vi;
+              sum += ps.m[j] / ps.rho[j] * F * vij.dot(rij);
+            }
+        ps.drho[i] = ps.rho[i] * sum;
+      }
+    if (step_dt > 0)
+      {
+#pragma omp parallel for schedule(static) if (n > parallel_threshold)
+        for (std::size_t i = 0; i < n; ++i)
+          if (ps.kind[i] == ParticleKind::fluid)
+            ps.rho[i] += step_dt * ps.drho[i];
+      }
+  }
+
+  template <int dim>
+  void
+  Solver<dim>::wall_pressure()
+  {
+    // Dummy-particle pressure extrapolated from the fluid with the
+    // hydrostatic correction (Adami, Hu & Adams 2012, eq. 27):
+    // p_B = (sum_f p_f W + g . sum_f rho_f (x_B - x_f) W) / sum_f W.
+    using K              = CubicSplineKernel<dim>;
+    const std::size_t n  = ps.size();
+    const double      pb = prm.background_pressure;
+#pragma omp parallel for schedule(dynamic, 256) if (n > parallel_threshold)
+    for (std::size_t i = 0; i < n; ++i)
+      {
+        if (ps.kind[i] != ParticleKind::wall)
+          continue;
+        std::array<std::uint32_t, 2 * (dim == 2 ? 3 : 9)> ranges;
+        grid.neighbour_ranges(grid.particle_cell(i), ranges);
+        const Vec<dim> xi = ps.x[i];
+        double         sw = 0, spw = 0;
+        Vec<dim>       srw = Vec<dim>::Zero();
+        for (std::size_t k = 0; k < ranges.size(); k += 2)
+          for (std::uint32_t j = ranges[k]; j < ranges[k + 1]; ++j)
+            {
+              if (ps.kind[j] != ParticleKind::fluid)
+                continue;
+              const double   hij = 0.5 * (ps.h[i] + ps.h[j]);
+              const Vec<dim> r   = xi - ps.x[j];
+              const double   r2  = r.squaredNorm();
+              if (r2 >= 4 * hij * hij)
+                continue;
+              const double w = K::value(std::sqrt(r2), hij);
+              sw += w;
+              spw += ps.p[j] * w;
+              srw += ps.rho[j] * w * r;
+            }
+        double p = pb;
+        if (sw > 0)
+          p = (spw + prm.gravity.dot(srw)) / sw;
+        if (prm.clamp_wall_pressure)
+          p = std::max(p, pb);
+        ps.p[i] = p;
+      }
+  }
+
+  template <int dim>
+  template <bool variable_h>
+  void
+  Solver<dim>::interactions()
+  {
+    using K                       = CubicSplineKernel<dim>;
+    const std::size_t n           = ps.size();
+    const double      h_const     = prm.h_factor * prm.dp;
+    const double      alpha_const = K::alpha(1.0 / h_const);
+    const double      eps_xsph    = prm.xsph_epsilon;
+    const bool        multiphase =
+      prm.pressure_gradient == PressureGradient::multiphase;
+    const bool     no_slip  = prm.wall_condition == WallCondition::no_slip;
+    const bool     laminar  = prm.laminar_viscosity;
+    const auto     av       = prm.artificial_viscosity;
+    const bool     use_av   = av.alpha > 0 || av.beta > 0;
+    const double   beta_max = prm.beta_max;
+    const double   d_min    = 0.05 * prm.dp;
+    const Vec<dim> gravity  = prm.gravity;
+
+    const Vec<dim>     *X    = ps.x.data();
+    const Vec<dim>     *V    = ps.v.data();
+    const Vec<dim>     *N    = ps.normal.data();
+    const double       *RHO  = ps.rho.data();
+    const double       *P    = ps.p.data();
+    const double       *M    = ps.m.data();
+    const double       *H    = ps.h.data();
+    const double       *DEP  = ps.depth.data();
+    const std::uint8_t *PH   = ps.phase.data();
+    const ParticleKind *KIND = ps.kind.data();
+    Vec<dim>           *A    = ps.a.data();
+    Vec<dim>           *XS   = ps.v_xsph.data();
+
+    // Small per-phase tables, read by index in the loop.
+    std::array<double, 8> mu{}, coh{}, cs{};
+    for (std::size_t k = 0; k < phase_table.size() && k < 8; ++k)
+      {
+        mu[k]  = phase_table[k].viscosity;
+        coh[k] = phase_table[k].cohesion;
+        cs[k]  = sound_speed[k];
+      }
+    unsigned long pairs = 0;
+
+#pragma omp parallel for schedule(dynamic, 128) reduction(+ : pairs) if (n > parallel_threshold)
+    for (std::size_t i = 0; i < n; ++i)
+      {
+        if (KIND[i] != ParticleKind::fluid)
+          {
+            A[i].setZero();
+            XS[i].setZero();
+            continue;
+          }
+        std::array<std::uint32_t, 2 * (dim == 2 ? 3 : 9)> ranges;
+        grid.neighbour_ranges(grid.particle_cell(i), ranges);
+        const Vec<dim>     xi          = X[i];
+        const Vec<dim>     vi          = V[i];
+        const double       rhoi        = RHO[i];
+        const double       pi          = P[i];
+        const double       hi          = H[i];
+        const std::uint8_t phi         = PH[i];
+        const double       mui         = mu[phi];
+        const double       ci          = cs[phi];
+        const double       cohi        = coh[phi];
+        const double       inv_rhoi    = 1.0 / rhoi;
+        Vec<dim>           acc         = Vec<dim>::Zero();
+        Vec<dim>           xsph        = Vec<dim>::Zero();
+        unsigned long      local_pairs = 0;
+
+        for (std::size_t k = 0; k < ranges.size(); k += 2)
+          for (std::uint32_t j = ranges[k]; j < ranges[k + 1]; ++j)
+            {
+              const Vec<dim> rij = xi - X[j];
+              const double   r2  = rij.squaredNorm();
+              double         hij = h_const;
+              if constexpr (variable_h)
+                hij = 0.5 * (hi + H[j]);
+              if (r2 >= 4.0 * hij * hij || j == i)
+                continue;
+              ++local_pairs;
+              const double r     = std::sqrt(r2);
+              const double inv_h = 1.0 / hij;
+              double       alpha = alpha_const;
+              if constexpr (variable_h)
+                alpha = K::alpha(inv_h);
+              const double s = r * inv_h;
+              // F = (dW/dr)/r, so that grad_i W_ij = F r_ij.
+              const double   F    = r > 1e-12 * hij
+                                      ? alpha * inv_h * K::shape_derivative(s) / r
+                                      : 0.0;
+              const Vec<dim> grad = F * rij;
+              const double   h2   = hij * hij;
+
+              if (KIND[j] == ParticleKind::fluid)
+                {
+                  const Vec<dim> vij   = vi - V[j];
+                  const double   vdotr = vij.dot(rij);
+                  const double   rhoj  = RHO[j];
+                  const double   mj    = M[j];
+                  // Pressure, P3 eq. 2.3.14 (or its multiphase form).
+                  const double cp =
+                    multiphase
+                      ? mj * (pi + P[j]) * inv_rhoi / rhoj
+                      : mj * (pi * inv_rhoi * inv_rhoi + P[j] / (rhoj * rhoj));
+                  acc -= cp * grad;
+                  if (laminar)
+                    acc += ViscosityMorris1997::factor(mj,
+                                                       mui + mu[PH[j]],
+                                                       rhoi,
+                                                       rhoj,
+                                                       F * r2,
+                                                       r2,
+                                                       h2) *
+                           vij;
+                  if (PH[j] == phi)
+                    {
+                      const double rho_mean = 0.5 * (rhoi + rhoj);
+                      if (use_av)
+                        acc -= mj * av.pi(vdotr, r2, hij, ci, rho_mean) * grad;
+                      if (cohi != 0)
+                        acc += SurfaceTensionNugentPosch2000::factor(cohi, mj) *
+                               grad;
+                      if (eps_xsph > 0)
+                        xsph += XsphMonaghan1989::factor(eps_xsph,
+                                                         mj,
+                                                         rho_mean,
+                                                         alpha * K::shape(s)) *
+                                vij;
+                    }
+                }
+              else
+                {
+                  // Dummy wall (or pressure) particle B, P3 2.7: the
+                  // extrapolated relative velocity v_aB = beta v_a with
+                  // beta = min(beta_max, 1 + d_B/d_a) (eqs. 2.7.1-2.7.2).
+                  const double   VB = M[j] / RHO[j];
+                  const Vec<dim> nB = N[j];
+                  const double   pB = P[j];
+                  acc -= VB * (pi + pB) * inv_rhoi * grad;
+                  if (KIND[j] != ParticleKind::wall)
+                    continue;
+                  const double   d_a  = std::max(rij.dot(nB) - DEP[j], d_min);
+                  const double   beta = std::min(beta_max, 1.0 + DEP[j] / d_a);
+                  const Vec<dim> vaB  = no_slip
+                                          ? Vec<dim>(beta * vi)
+                                          : Vec<dim>(beta * vi.dot(nB) * nB);
+                  if (laminar)
+                    acc += ViscosityMorris1997::factor(rhoi * VB,
+                                                       2.0 * mui,
+                                                       rhoi,
+                                                       rhoi,
+                                                       F * r2,
+                                                       r2,
+                                                       h2) *
+                           vaB;
+                  if (use_av)
+                    acc -=
+                      rhoi * VB * av.pi(vaB.dot(rij), r2, hij, ci, rhoi) * grad;
+                }
+            }
+        A[i]  = acc + gravity;
+        XS[i] = xsph;
+        pairs += local_pairs;
+      }
+    timing.pairs += pairs;
+  }
+
+  template <int dim>
+  void
+  Solver<dim>::compute_time_step()
+  {
+    // P3 eq. 2.6.2: acoustic, force and viscous limits.
+    const std::size_t n      = ps.size();
+    double            dt_min = prm.max_time_step;
+#pragma omp parallel for schedule(static) \
+  reduction(min                           \
+            : dt_min) if (n > parallel_threshold)
+    for (std::size_t i = 0; i < n; ++i)
+      {
+        if (ps.kind[i] != ParticleKind::fluid)
+          continue;
+        const auto  &ph  = phase_table[ps.phase[i]];
+        const double hi  = ps.h[i];
+        const double c   = sound_speed[ps.phase[i]] + ps.v[i].norm();
+        double       lim = prm.cfl * hi / c;
+        const double an  = ps.a[i].norm();
+        if (an > 0)
+          lim = std::min(lim, prm.force_coefficient * std::sqrt(hi / an));
+        if (prm.laminar_viscosity && ph.viscosity > 0)
+          lim = std::min(lim,
+                         prm.viscous_coefficient * hi * hi * ps.rho[i] /
+                           ph.viscosity);
+        dt_min = std::min(dt_min, lim);
+      }
+    dt = dt_min;
+  }
+
+  template <int dim>
+  void
+  Solver<dim>::fail(const std::string &what, const std::size_t i) const
+  {
+    std::ostringstream s;
+    s.precision(6);
+    s << "SPH failure at step " << steps << ", t = " << t << " s: " << what;
+    if (i < ps.size())
+      {
+        s << " (particle id " << ps.id[i];
+        if (ps.kind[i] == ParticleKind::fluid)
+          s << ", phase " << phase_table[ps.phase[i]].name;
+        s << ", at";
+        for (int d = 0; d < dim; ++d)
+          s << (d ? ", " : " (") << ps.x[i][d];
+        s << ") m, speed " << ps.v[i].norm() << " m/s, density " << ps.rho[i]
+          << " kg/m^3)";
+      }
+    throw SphFailure(s.str());
+  }
+
+  template <int dim>
+  void
+  Solver<dim>::check_state(const char *stage) const
+  {
+    const std::size_t n   = ps.size();
+    std::size_t       bad = n;
+    int               why = 0;
+    const Vec<dim>    lo = prm.domain_lower, hi = prm.domain_upper;
+#pragma omp parallel for schedule(static) \
+  reduction(min                           \
+            : bad) if (n > parallel_threshold)
+    for (std::size_t i = 0; i < n; ++i)
+      {
+        if (ps.kind[i] != ParticleKind::fluid)
+          continue;
+        const bool finite = ps.x[i].allFinite() && ps.v[i].allFinite() &&
+                            std::isfinite(ps.rho[i]) && ps.rho[i] > 0 &&
+                            ps.a[i].allFinite();
+        const bool inside = (ps.x[i].array() >= lo.array()).all() &&
+                            (ps.x[i].array() <= hi.array()).all();
+        const bool h_ok = ps.h[i] <= h_max;
+        if (!finite || !inside || !h_ok)
+          bad = std::min(bad, i);
+      }
+    if (bad == n)
+      return;
+    const bool finite = ps.x[bad].allFinite() && ps.v[bad].allFinite() &&
+                        std::isfinite(ps.rho[bad]) && ps.rho[bad] > 0 &&
+                        ps.a[bad].allFinite();
+    why                = !finite ? 0 : (ps.h[bad] > h_max ? 2 : 1);
+    const char *what[] = {"non-finite or non-positive state",
+                          "particle left the domain",
+                          "smoothing length grew beyond the grid cells"};
+    fail(std::string(what[why]) + " after " + stage, bad);
+  }
+
+  template <int dim>
+  void
+  Solver<dim>::step()
+  {
+    const std::size_t n       = ps.size();
+    const double      t0      = now();
+    const double      half    = 0.5 * dt;
+    const double      step_dt = dt;
+    // Half kick and drift.
+#pragma omp parallel for schedule(static) if (n > parallel_threshold)
+    for (std::size_t i = 0; i < n; ++i)
+      {
+        if (ps.kind[i] != ParticleKind::fluid)
+          continue;
+        ps.v[i] += half * ps.a[i];
+        ps.x[i] += step_dt * (ps.v[i] + ps.v_xsph[i]);
+      }
+    t += step_dt;
+    ++steps;
+    check_state("the drift");
+    const double t1 = now();
+    sort_particles();
+    const double t2 = now();
+    continuity(step_dt);
+    if (prm.density_model ==
+          DensityModel::continuity_with_phase_normalisation &&
+        prm.normalisation_interval > 0 &&
+        steps % prm.normalisation_interval == 0)
+      normalise_density();
+    if (prm.variable_smoothing_length)
+      {
+        // Integrated form of P3 eq. 2.9.1: h rho^(1/d) = const.
+#pragma omp parallel for schedule(static) if (n > parallel_threshold)
+        for (std::size_t i = 0; i < n; ++i)
+          if (ps.kind[i] == ParticleKind::fluid)
+            ps.h[i] =
+              ps.h0[i] *
+              std::pow(phase_table[ps.phase[i]].rho0 / ps.rho[i], 1.0 / dim);
+      }
+    update_pressure();
+    wall_pressure();
+    const double t3 = now();
+    if (prm.variable_smoothing_length)
+      interactions<true>();
+    else
+      interactions<false>();
+    const double t4 = now();
+#pragma omp parallel for schedule(static) if (n > parallel_threshold)
+    for (std::size_t i = 0; i < n; ++i)
+      if (ps.kind[i] == ParticleKind::fluid)
+        ps.v[i] += half * ps.a[i];
+    check_state("the force evaluation");
+    compute_time_step();
+    if (!(dt >= prm.min_time_step))
+      {
+        // Name the particle that sets the step.
+        std::size_t worst = 0;
+        double      amax  = -1;
+        for (std::size_t i = 0; i < n; ++i)
+          if (ps.kind[i] == ParticleKind::fluid && ps.a[i].norm() > amax)
+            {
+              amax  = ps.a[i].norm();
+              worst = i;
+            }
+        std::ostringstream s;
+        s << "time step collapsed to " << dt << " s (minimum "
+          << prm.min_time_step << " s; largest acceleration " << amax
+          << " m/s^2)";
+        fail(s.str(), worst);
+      }
+    const double t5 = now();
+    timing.integration += (t1 - t0) + (t5 - t4);
+    timing.neighbour_search += t2 - t1;
+    timing.density += t3 - t2;
+    timing.forces += t4 - t3;
+    ++timing.steps;
+  }
+
+  template <int dim>
+  void
+  Solver<dim>::advance_to(const double                 end_time,
+                          const std::function<void()> &after_step)
+  {
+    while (t < end_time * (1 - 1e-14))
+      {
+        // Land on end_time; split the remainder so that the last step is not
+        // tiny.
+        const double remaining = end_time - t;
+        if (dt >= remaining)
+          dt = remaining;
+        else if (dt > 0.5 * remaining)
+          dt = 0.5 * remaining;
+        step();
+        if (after_step)
+          after_step();
+      }
+  }
+
+  template <int dim>
+  Diagnostics<dim>
+  Solver<dim>::diagnostics() const
+  {
+    Diagnostics<dim> d;
+    d.time = t;
+    d.step = steps;
+    d.dt   = dt;
+    d.phase_mass.assign(phase_table.size(), 0.0);
+    d.phase_count.assign(phase_table.size(), 0);
+    for (std::size_t i = 0; i < ps.size(); ++i)
+      {
+        if (ps.kind[i] != ParticleKind::fluid)
+          continue;
+        const auto k = ps.phase[i];
+        d.phase_mass[k] += ps.m[i];
+        ++d.phase_count[k];
+        d.momentum += ps.m[i] * ps.v[i];
+        const double v2 = ps.v[i].squaredNorm();
+        d.kinetic_energy += 0.5 * ps.m[i] * v2;
+        d.max_speed = std::max(d.max_speed, std::sqrt(v2));
+        d.max_density_error =
+          std::max(d.max_density_error,
+                   std::abs(ps.rho[i] / phase_table[k].rho0 - 1.0));
+      }
+    return d;
+  }
+
+  template <int dim>
+  double
+  Solver<dim>::bytes_per_particle() const
+  {
+    return ps.bytes_per_particle() + grid.bytes_per_particle(ps.size()) +
+           double(thread_scratch.capacity() * sizeof(double)) /
+             std::max<std::size_t>(1, ps.size());
+  }
+
+  template class Solver<2>;
+  template class Solver<3>;
+  template struct PressureBoundary<2>;
+  template struct PressureBoundary<3>;
+} // namespace seepfail::sph

@@ -1,0 +1,17 @@
+# Tests of the SPH library (tests/sph mirrors sph/).
+seepfail_add_test(test_sph_kernel LABEL unit
+  SOURCES kernel_test.cc LIBRARIES seepfail_sph)
+seepfail_add_test(test_sph_neighbour_search LABEL unit
+  SOURCES neighbour_search_test.cc LIBRARIES seepfail_sph)
+seepfail_add_test(test_sph_materials LABEL unit
+  SOURCES materials_test.cc LIBRARIES seepfail_sph)
+seepfail_add_test(test_sph_conservation LABEL unit
+  SOURCES conservation_test.cc LIBRARIES seepfail_sph)
+seepfail_add_test(test_sph_case LABEL unit
+  SOURCES case_test.cc LIBRARIES seepfail_sph)
+seepfail_add_test(test_sph_hydrostatic LABEL validation
+  SOURCES hydrostatic_test.cc LIBRARIES seepfail_sph)
+seepfail_add_test(test_sph_dam_break LABEL validation
+  SOURCES dam_break_test.cc LIBRARIES seepfail_sph)
+seepfail_add_test(test_sph_bubble LABEL validation
+  SOURCES bubble_test.cc LIBRARIES seepfail_sph)

@@ -1,0 +1,105 @@
+// Case descriptions shared by the SPH tests.
+#ifndef SEEPFAIL_TESTS_SPH_TEST_CASES_H
+#define SEEPFAIL_TESTS_SPH_TEST_CASES_H
+
+#include <seepfail/sph/case_description.h>
+#include <seepfail/sph/geometry.h>
+#include <seepfail/sph/solver.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace seepfail::sph::testing
+{
+  inline PhaseProperties
+  water(double c0)
+  {
+    PhaseProperties p;
+    p.name      = "water";
+    p.model     = PhaseModel::tait_water;
+    p.rho0      = 1000.0;
+    p.c0        = c0;
+    p.gamma     = 7.0;
+    p.viscosity = 1.0e-3;
+    return p;
+  }
+
+  inline PhaseProperties
+  air(double reference_pressure)
+  {
+    PhaseProperties p;
+    p.name               = "air";
+    p.model              = PhaseModel::ideal_gas;
+    p.rho0               = 1.207; // P3 3.2
+    p.gamma              = 1.403; // P3 eq. 2.4.2
+    p.reference_pressure = reference_pressure;
+    p.viscosity          = 1.81e-5; // P3 3.2
+    return p;
+  }
+
+  /** Open tank [0, L] x [0, H] with walls of the needed layers. */
+  inline void
+  add_tank_2d(CaseDescription &c, double L, double H)
+  {
+    const double t = c.wall_layers * c.dp + 1e-9;
+    c.domain       = Box{{0, 0, 0}, {L, H, 0}};
+    c.wall_boxes.push_back(Box{{-t, -t, 0}, {L + t, 0, 0}});
+    c.wall_boxes.push_back(Box{{-t, 0, 0}, {0, H + t, 0}});
+    c.wall_boxes.push_back(Box{{L, 0, 0}, {L + t, H + t, 0}});
+  }
+
+  /** Martin & Moyce (1952) dam break: column a x 2a in a tank 5a long. */
+  inline CaseDescription
+  dam_break_2d(double a, double dp, double c0 = 22.0)
+  {
+    CaseDescription c;
+    c.dim      = 2;
+    c.dp       = dp;
+    c.h_factor = 1.3;
+    c.phases   = {water(c0)};
+    add_tank_2d(c, 5.0 * a, 3.0 * a);
+    FillRegion f;
+    f.box = Box{{0, 0, 0}, {a, 2 * a, 0}};
+    c.fills.push_back(f);
+    c.numerics.av_alpha = 0.02;
+    return c;
+  }
+
+  /** Read the Martin & Moyce (1952) table (T, Z). */
+  inline std::vector<std::pair<double, double>>
+  martin_moyce()
+  {
+    std::ifstream in(std::string(SEEPFAIL_SHARED_DATA_DIR) +
+                     "/martin_moyce_1952.csv");
+    std::vector<std::pair<double, double>> data;
+    std::string                            line;
+    while (std::getline(in, line))
+      {
+        if (line.empty() || line[0] == '#' || line[0] == 'T')
+          continue;
+        std::replace(line.begin(), line.end(), ',', ' ');
+        std::istringstream s(line);
+        double             T, Z;
+        if (s >> T >> Z)
+          data.emplace_back(T, Z);
+      }
+    return data;
+  }
+
+  /** A fresh empty folder under the build tree. */
+  inline std::filesystem::path
+  scratch_folder(const std::string &name)
+  {
+    const auto p =
+      std::filesystem::temp_directory_path() / ("seepfail_sph_test_" + name);
+    std::filesystem::remove_all(p);
+    std::filesystem::create_directories(p);
+    return p;
+  }
+} // namespace seepfail::sph::testing
+
+#endif
