@@ -15,8 +15,13 @@
 
 #include <CLI/CLI.hpp>
 
+#include <array>
+#include <cstdio>
+#include <filesystem>
 #include <iostream>
 #include <sstream>
+#include <sys/wait.h>
+#include <unistd.h>
 
 namespace
 {
@@ -85,8 +90,60 @@ namespace
       }
   }
 
+  /** The report script: installed beside the program, else the source's. */
+  std::filesystem::path
+  report_script()
+  {
+    if (const char *env = std::getenv("SEEPFAIL_REPORT_SCRIPT"))
+      return env;
+    std::error_code ec;
+    const auto      self = std::filesystem::read_symlink("/proc/self/exe", ec);
+    if (!ec)
+      {
+        const auto installed =
+          self.parent_path().parent_path() / "share/seepfail/plot_report.py";
+        if (std::filesystem::exists(installed))
+          return installed;
+      }
+    return SEEPFAIL_SOURCE_REPORT_SCRIPT;
+  }
+
+  /**
+   * Draw the run's figures (apps/plot_report.py, matplotlib) and list them
+   * in the summary.  A plotting problem is reported as a warning in the
+   * summary; it does not fail an analysis whose results are written.
+   */
+  void
+  draw_figures(RunDirectory &run)
+  {
+    const std::string command = "python3 '" + report_script().string() + "' '" +
+                                run.path().string() + "' 2>&1";
+    FILE *pipe = ::popen(command.c_str(), "r");
+    if (pipe == nullptr)
+      {
+        run.set_result("figures_warning", "cannot start python3");
+        return;
+      }
+    std::string           output, line;
+    std::array<char, 512> buffer{};
+    while (std::fgets(buffer.data(), buffer.size(), pipe) != nullptr)
+      output += buffer.data();
+    const int status = ::pclose(pipe);
+    if (!WIFEXITED(status) || WEXITSTATUS(status) != 0)
+      {
+        run.set_result("figures_warning", "plot_report.py failed: " + output);
+        std::cerr << "seepfail: warning: figures not drawn:\n"
+                  << output << std::endl;
+        return;
+      }
+    std::istringstream names(output);
+    while (std::getline(names, line))
+      if (line.size() > 4 && line.substr(line.size() - 4) == ".png")
+        run.add_file(line, "figure");
+  }
+
   int
-  command_run(const std::string &file, std::string output)
+  command_run(const std::string &file, std::string output, bool figures)
   {
     const MPI_Comm comm = MPI_COMM_WORLD;
     // Parse and validate everything before touching the output folder.
@@ -126,6 +183,8 @@ namespace
     try
       {
         coupling::run_case(*c, *run, comm);
+        if (figures && is_root(comm))
+          draw_figures(*run);
         run->finish();
       }
     catch (const std::exception &e)
@@ -166,6 +225,10 @@ main(int argc, char **argv)
   run->add_option("-o,--output",
                   output,
                   "output folder (default: results/<case name>)");
+  bool no_figures = false;
+  run->add_flag("--no-figures",
+                no_figures,
+                "do not draw the PNG figures (apps/plot_report.py)");
 
   auto *check =
     app.add_subcommand("check", "validate a case file without running it");
@@ -192,7 +255,7 @@ main(int argc, char **argv)
     }
 
   if (*run)
-    return command_run(case_file, output);
+    return command_run(case_file, output, !no_figures);
   if (*check)
     return command_check(case_file);
   if (*params)
