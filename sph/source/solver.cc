@@ -15,7 +15,7 @@ namespace seepfail::sph
   namespace
   {
     // Below this many particles a step is too short for threads to pay.
-    constexpr std::size_t parallel_threshold = 4096;
+    constexpr std::size_t parallel_threshold = 8192;
 
     double
     now()
@@ -75,7 +75,10 @@ namespace seepfail::sph
     grid.setup(lower, upper, CubicSplineKernel<dim>::support(h_max));
 
     sort_particles();
-    continuity(0.0);
+    if (prm.variable_smoothing_length)
+      continuity<true>(0.0);
+    else
+      continuity<false>(0.0);
     update_pressure();
     wall_pressure();
     if (prm.variable_smoothing_length)
@@ -160,6 +163,7 @@ namespace seepfail::sph
   }
 
   template <int dim>
+  template <bool variable_h>
   void
   Solver<dim>::continuity(const double step_dt)
   {
@@ -168,8 +172,11 @@ namespace seepfail::sph
     // walls at rest), evaluated with the positions after the drift and the
     // half-step velocity that moved them: the density then stays in step
     // with the particle positions (the leapfrog of P3 eq. 2.6.1).
-    using K             = CubicSplineKernel<dim>;
-    const std::size_t n = ps.size();
+    using K                       = CubicSplineKernel<dim>;
+    const std::size_t n           = ps.size();
+    const double      h_const     = prm.h_factor * prm.dp;
+    const double      inv_h_const = 1.0 / h_const;
+    const double      dw_const    = K::alpha(inv_h_const) * inv_h_const;
 #pragma omp parallel for schedule(dynamic, 128) if (n > parallel_threshold)
     for (std::size_t i = 0; i < n; ++i)
       {
@@ -189,11 +196,17 @@ namespace seepfail::sph
             {
               const Vec<dim> rij = xi - ps.x[j];
               const double   r2  = rij.squaredNorm();
-              const double   hij = 0.5 * (hi + ps.h[j]);
+              double         hij = h_const;
+              if constexpr (variable_h)
+                hij = 0.5 * (hi + ps.h[j]);
               if (r2 >= 4.0 * hij * hij || j == i || r2 < 1e-24 * hij * hij)
                 continue;
-              const double   r = std::sqrt(r2);
-              const double   F = K::derivative(r, hij) / r;
+              const double r = std::sqrt(r2);
+              double       F;
+              if constexpr (variable_h)
+                F = K::derivative(r, hij) / r;
+              else
+                F = dw_const * K::shape_derivative(r * inv_h_const) / r;
               const Vec<dim> vij =
                 ps.kind[j] == ParticleKind::fluid ? Vec<dim>(vi - ps.v[j]) : vi;
               sum += ps.m[j] / ps.rho[j] * F * vij.dot(rij);
@@ -477,7 +490,10 @@ namespace seepfail::sph
     const std::size_t n   = ps.size();
     std::size_t       bad = n;
     int               why = 0;
-    const Vec<dim>    lo = prm.domain_lower, hi = prm.domain_upper;
+    // Half a spacing of tolerance: a particle that touches the wall surface
+    // has not left; one that crossed the wall layers has.
+    const Vec<dim> lo = prm.domain_lower - Vec<dim>::Constant(0.5 * prm.dp);
+    const Vec<dim> hi = prm.domain_upper + Vec<dim>::Constant(0.5 * prm.dp);
 #pragma omp parallel for schedule(static) \
   reduction(min                           \
             : bad) if (n > parallel_threshold)
@@ -529,7 +545,10 @@ namespace seepfail::sph
     const double t1 = now();
     sort_particles();
     const double t2 = now();
-    continuity(step_dt);
+    if (prm.variable_smoothing_length)
+      continuity<true>(step_dt);
+    else
+      continuity<false>(step_dt);
     if (prm.density_model ==
           DensityModel::continuity_with_phase_normalisation &&
         prm.normalisation_interval > 0 &&

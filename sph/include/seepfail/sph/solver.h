@@ -240,6 +240,7 @@ namespace seepfail::sph
     sort_particles();
     void
     update_pressure();
+    template <bool variable_h>
     void
     continuity(double step_dt);
     void
