@@ -59,7 +59,7 @@ namespace seepfail::sph
     scratch_cell.resize(n_particles);
     order.resize(n_particles);
     const Vec<dim> *x = particles.x.data();
-#pragma omp parallel for schedule(static) if (n_particles > 4096)
+#pragma omp parallel for schedule(static) if (n_particles > 8192)
     for (std::size_t i = 0; i < n_particles; ++i)
       scratch_cell[i] = cell_of(x[i]);
 
@@ -89,7 +89,7 @@ namespace seepfail::sph
       const T             *src = array.data();
       T                   *dst = tmp.data();
       const std::uint32_t *o   = order.data();
-#pragma omp parallel for schedule(static) if (n_particles > 4096)
+#pragma omp parallel for schedule(static) if (n_particles > 8192)
       for (std::size_t i = 0; i < n_particles; ++i)
         dst[i] = src[o[i]];
       array.swap(tmp);

@@ -65,7 +65,9 @@ namespace seepfail::sph::testing
     FillRegion f;
     f.box = Box{{0, 0, 0}, {a, 2 * a, 0}};
     c.fills.push_back(f);
-    c.numerics.av_alpha = 0.02;
+    // alpha = 0.1: the artificial viscosity of the benchmark code's standard
+    // dam break.
+    c.numerics.av_alpha = 0.1;
     return c;
   }
 
