@@ -76,17 +76,18 @@ TEST(DamBreak, FrontFollowsMartinMoyceAndConvergesWithDp)
   for (const double n : {10.0, 20.0, 40.0})
     {
       runs.push_back(front_history(dam_break_2d(a, a / n), 3.0));
-      const auto  &Z     = runs.back();
-      const double raw   = max_error(Z, 0.0);
-      double       best  = raw, best_shift = 0;
+      const auto  &Z    = runs.back();
+      const double raw  = max_error(Z, 0.0);
+      double       best = raw, best_shift = 0;
       for (double s = -0.25; s <= 0.25 + 1e-9; s += 0.01)
         if (max_error(Z, s) < best)
           {
             best       = max_error(Z, s);
             best_shift = s;
           }
-      std::cout << "dp = a/" << n << ": front max error for T <= 3: "
-                << 100 * raw << " % as measured, " << 100 * best
+      std::cout << "dp = a/" << n
+                << ": front max error for T <= 3: " << 100 * raw
+                << " % as measured, " << 100 * best
                 << " % with the time origin shifted by " << best_shift
                 << "; Z(T):";
       for (const auto &[T, Zexp] : martin_moyce())
