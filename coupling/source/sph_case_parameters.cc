@@ -1,27 +1,496 @@
-// Placeholder: the SPH subsections, replaced by the SPH solver's full set.
+// The case file's SPH subsection, read into a plain sph::CaseDescription.
 #include <seepfail/coupling/sph_case_parameters.h>
+#include <seepfail/sph/geometry.h>
+
+#include <sstream>
+#include <stdexcept>
 
 namespace seepfail::coupling
 {
+  namespace
+  {
+    using dealii::Patterns::Anything;
+    using dealii::Patterns::Bool;
+    using dealii::Patterns::Double;
+    using dealii::Patterns::Integer;
+    using dealii::Patterns::Selection;
+
+    std::string
+    trim(const std::string &s)
+    {
+      const auto b = s.find_first_not_of(" \t");
+      if (b == std::string::npos)
+        return "";
+      const auto e = s.find_last_not_of(" \t");
+      return s.substr(b, e - b + 1);
+    }
+
+    std::vector<std::string>
+    split(const std::string &s, const char sep)
+    {
+      std::vector<std::string> parts;
+      std::string              item;
+      std::istringstream       in(s);
+      while (std::getline(in, item, sep))
+        if (!trim(item).empty())
+          parts.push_back(trim(item));
+      return parts;
+    }
+
+    [[noreturn]] void
+    bad(const std::string &entry,
+        const std::string &text,
+        const std::string &why)
+    {
+      throw std::runtime_error("SPH entry '" + entry + "' = '" + text +
+                               "': " + why);
+    }
+
+    double
+    number(const std::string &entry, const std::string &text)
+    {
+      try
+        {
+          std::size_t  used = 0;
+          const double v    = std::stod(text, &used);
+          if (trim(text.substr(used)).empty())
+            return v;
+        }
+      catch (const std::exception &)
+        {}
+      bad(entry, text, "'" + text + "' is not a number");
+    }
+
+    sph::Point3
+    point(const std::string &entry, const std::string &text, unsigned dim)
+    {
+      const auto  c = split(text, ',');
+      sph::Point3 p{0, 0, 0};
+      if (c.size() != dim)
+        bad(entry,
+            text,
+            "a point needs " + std::to_string(dim) +
+              " comma-separated coordinates");
+      for (unsigned d = 0; d < dim; ++d)
+        p[d] = number(entry, c[d]);
+      return p;
+    }
+
+    /** "x,y ; x,y" -> lower, upper. */
+    sph::Box
+    box(const std::string &entry, const std::string &text, unsigned dim)
+    {
+      const auto c = split(text, ';');
+      if (c.size() != 2)
+        bad(entry, text, "a box is 'lower corner ; upper corner'");
+      sph::Box b{point(entry, c[0], dim), point(entry, c[1], dim)};
+      for (unsigned d = 0; d < dim; ++d)
+        if (!(b.upper[d] > b.lower[d]))
+          bad(entry, text, "the upper corner must exceed the lower corner");
+      return b;
+    }
+
+    /** "phase: rest" -> (phase, rest). */
+    std::pair<std::string, std::string>
+    tagged(const std::string &entry, const std::string &text)
+    {
+      const auto colon = text.find(':');
+      if (colon == std::string::npos)
+        bad(entry, text, "each item starts with a phase name and ':'");
+      return {trim(text.substr(0, colon)), trim(text.substr(colon + 1))};
+    }
+
+    void
+    declare_phase(dealii::ParameterHandler &prm,
+                  const std::string        &model,
+                  const std::string        &density,
+                  const std::string        &exponent,
+                  const std::string        &viscosity)
+    {
+      prm.declare_entry("Model",
+                        model,
+                        Selection("tait water|ideal gas"),
+                        "Equation of state: 'tait water' (P3 eq. 2.4.3) or "
+                        "'ideal gas' (P3 eqs. 2.4.1-2.4.2, B = gamma p0).");
+      prm.declare_entry("Density",
+                        density,
+                        Double(1e-6),
+                        "Rest density rho0 [kg/m^3].");
+      prm.declare_entry("Speed of sound",
+                        "20",
+                        Double(1e-6),
+                        "Artificial speed of sound c0 of the Tait equation "
+                        "[m/s]; at least 10 times the largest flow speed.");
+      prm.declare_entry("Exponent",
+                        exponent,
+                        Double(1.0),
+                        "Exponent gamma: 7 for water (Tait), 1.403 for air "
+                        "[-].");
+      prm.declare_entry("Reference pressure",
+                        "1e5",
+                        Double(1e-6),
+                        "Ideal gas: absolute pressure p0 at rho0; the "
+                        "stiffness is B = gamma p0 [Pa].");
+      prm.declare_entry("Viscosity",
+                        viscosity,
+                        Double(0.0),
+                        "Dynamic viscosity mu (Morris et al. 1997) [Pa s].");
+      prm.declare_entry("Cohesion",
+                        "0",
+                        Double(0.0),
+                        "Nugent-Posch cohesion a (P3 eq. 3.2.1) between "
+                        "particles of this phase [Pa m^6/kg^2]; the seed "
+                        "uses a = 1 for air.");
+    }
+
+    sph::PhaseProperties
+    parse_phase(dealii::ParameterHandler &prm, const std::string &name)
+    {
+      sph::PhaseProperties p;
+      p.name  = name;
+      p.model = prm.get("Model") == "ideal gas" ? sph::PhaseModel::ideal_gas
+                                                : sph::PhaseModel::tait_water;
+      p.rho0  = prm.get_double("Density");
+      p.c0    = prm.get_double("Speed of sound");
+      p.gamma = prm.get_double("Exponent");
+      p.reference_pressure = prm.get_double("Reference pressure");
+      p.viscosity          = prm.get_double("Viscosity");
+      p.cohesion           = prm.get_double("Cohesion");
+      return p;
+    }
+  } // namespace
+
   void
   declare_sph_parameters(dealii::ParameterHandler &prm)
   {
     prm.enter_subsection("SPH");
+    prm.declare_entry("Dimension",
+                      "2",
+                      Integer(2, 3),
+                      "Spatial dimension of the particle model (2 or 3).");
     prm.declare_entry("End time",
                       "1.0",
-                      dealii::Patterns::Double(0.0),
+                      Double(0.0),
                       "Simulated end time of a standalone SPH run [s].");
+    prm.declare_entry("Particle spacing",
+                      "0.005",
+                      Double(1e-9),
+                      "Lattice spacing dp of the initial particles [m].");
+    prm.declare_entry("Smoothing length factor",
+                      "1.3",
+                      Double(1.0, 2.5),
+                      "Smoothing length h = factor * dp [-]; the cubic "
+                      "B-spline (P3 eq. 2.1.8) reaches 2h.");
+    prm.declare_entry("Domain",
+                      "0,0 ; 1,1",
+                      Anything(),
+                      "Box the fluid must stay in, 'lower ; upper' corner, "
+                      "coordinates separated by commas [m]; a fluid "
+                      "particle leaving it stops the run.  Walls lie on its "
+                      "faces or inside.");
+    prm.declare_entry("Gravity",
+                      "0,-9.81",
+                      Anything(),
+                      "Gravity vector, comma separated [m/s^2]; the last "
+                      "axis is vertical.");
+    prm.declare_entry("Fill boxes",
+                      "",
+                      Anything(),
+                      "Boxes filled with a phase at spacing dp, separated "
+                      "by '|': 'water: 0,0 ; 0.057,0.114 | air: ...' "
+                      "(phase: lower ; upper) [m].  Later fills (boxes, then "
+                      "polygons, then spheres) override earlier ones.");
+    prm.declare_entry("Fill polygons",
+                      "",
+                      Anything(),
+                      "2D polygons filled with a phase, separated by '|': "
+                      "'water: x,y ; x,y ; x,y ; ...' [m].");
+    prm.declare_entry("Fill spheres",
+                      "",
+                      Anything(),
+                      "Circles (2D) or spheres (3D) filled with a phase, "
+                      "separated by '|': 'air: centre ; radius' [m].");
+    prm.declare_entry("Tank",
+                      "",
+                      Anything(),
+                      "Optional open-top tank: 'lower ; upper' of its inside "
+                      "[m]; adds a floor and side walls of 'Wall layers' "
+                      "particles around it.");
+    prm.declare_entry("Wall boxes",
+                      "",
+                      Anything(),
+                      "Solid boxes, 'lower ; upper' separated by '|' [m]; "
+                      "dummy particles fill their skin that faces the "
+                      "domain, each with the normal and depth to the wall "
+                      "surface (P3 2.7).");
+    prm.declare_entry("Wall polylines",
+                      "",
+                      Anything(),
+                      "2D wall polylines 'x,y ; x,y ; ...' separated by '|' "
+                      "[m]; the fluid is on the left of the direction of "
+                      "travel, the dummy layers on the right.");
+    prm.declare_entry("Wall layers",
+                      "3",
+                      Integer(1, 10),
+                      "Layers of dummy particles; they must cover the "
+                      "kernel support 2h.");
+    prm.declare_entry("Pressure boundaries",
+                      "",
+                      Anything(),
+                      "Open pressure boundaries (fixed particles whose "
+                      "pressure is prescribed), separated by '|': "
+                      "'water: lower ; upper ; z_ref ; t0:p0, t1:p1, ...' "
+                      "with the pressure p(t) [Pa] at height z_ref [m], "
+                      "linear in time, plus the hydrostatic rho0 g (z_ref - "
+                      "z) below it.");
+
+    prm.enter_subsection("Water");
+    declare_phase(prm, "tait water", "1000", "7", "1.0e-3");
+    prm.leave_subsection();
+    prm.enter_subsection("Air");
+    declare_phase(prm, "ideal gas", "1.207", "1.403", "1.81e-5");
+    prm.leave_subsection();
+
+    prm.enter_subsection("Numerics");
+    prm.declare_entry("Density model",
+                      "continuity with phase normalisation",
+                      Selection("continuity with phase normalisation|"
+                                "continuity"),
+                      "Density: the continuity equation (P3 eq. 2.3.6), "
+                      "optionally re-initialised every 'Normalisation "
+                      "interval' steps by the per-phase normalised "
+                      "summation (P3 eqs. 2.3.8-2.3.9).");
+    prm.declare_entry("Normalisation interval",
+                      "20",
+                      Integer(1),
+                      "Steps between per-phase normalisations [-].");
+    prm.declare_entry("Pressure gradient",
+                      "multiphase",
+                      Selection("multiphase|symmetric"),
+                      "Pressure term: 'symmetric' m_j (p_i/rho_i^2 + "
+                      "p_j/rho_j^2) (P3 eq. 2.3.14) or 'multiphase' m_j "
+                      "(p_i + p_j)/(rho_i rho_j) (Colagrossi & Landrini "
+                      "2003), robust at density ratio 1000.");
+    prm.declare_entry("Wall condition",
+                      "no slip",
+                      Selection("no slip|free slip"),
+                      "Velocity condition of the walls (P3 eqs. "
+                      "2.7.1-2.7.2).");
+    prm.declare_entry("Beta max",
+                      "2",
+                      Double(1.0),
+                      "Upper bound of beta = 1 + d_B/d_a (P3 eq. 2.7.2) [-].");
+    prm.declare_entry("Artificial viscosity alpha",
+                      "0.1",
+                      Double(0.0),
+                      "Monaghan alpha (P3 eq. 2.3.18) [-].");
+    prm.declare_entry("Artificial viscosity beta",
+                      "0",
+                      Double(0.0),
+                      "Monaghan beta (P3 eq. 2.3.18) [-].");
+    prm.declare_entry("XSPH epsilon",
+                      "0",
+                      Double(0.0, 1.0),
+                      "XSPH velocity correction (P3 eq. 2.9.2), 0 = off "
+                      "[-].");
+    prm.declare_entry("Variable smoothing length",
+                      "false",
+                      Bool(),
+                      "Evolve h with the density (P3 eq. 2.9.1).");
+    prm.declare_entry("Laminar viscosity",
+                      "true",
+                      Bool(),
+                      "Include the Morris viscous term (P3 eq. 2.3.16).");
+    prm.declare_entry("CFL number",
+                      "0.25",
+                      Double(1e-6, 1.0),
+                      "Acoustic time-step coefficient (P3 eq. 2.6.2) [-].");
+    prm.declare_entry("Force coefficient",
+                      "0.25",
+                      Double(1e-6, 1.0),
+                      "Acceleration time-step coefficient (P3 eq. 2.6.2) "
+                      "[-].");
+    prm.declare_entry("Minimum time step",
+                      "1e-9",
+                      Double(0.0),
+                      "A smaller time step stops the run as collapsed [s].");
+    prm.declare_entry("Maximum time step",
+                      "1e-2",
+                      Double(1e-12),
+                      "Upper bound of the time step [s].");
+    prm.declare_entry("Background pressure",
+                      "0",
+                      Double(),
+                      "Pressure of every phase at its rest density [Pa]; "
+                      "positive values keep mixed water-air flows out of "
+                      "tension.");
+    prm.declare_entry("Hydrostatic initialisation",
+                      "true",
+                      Bool(),
+                      "Start each fluid particle at the density of the "
+                      "weight of the column above it.");
+    prm.leave_subsection();
+
+    prm.enter_subsection("Output");
+    prm.declare_entry("Output interval",
+                      "0.01",
+                      Double(1e-12),
+                      "Simulated time between HDF5 snapshots and rows of "
+                      "sph_diagnostics.csv [s].");
+    prm.declare_entry("Checkpoint interval",
+                      "0",
+                      Double(0.0),
+                      "Simulated time between checkpoints "
+                      "(sph_checkpoint.bin) [s]; 0 = only at the end.");
+    prm.declare_entry("Write snapshots",
+                      "true",
+                      Bool(),
+                      "Write particle snapshots (HDF5 + particles.xdmf).");
+    prm.declare_entry("Restart file",
+                      "",
+                      Anything(),
+                      "Checkpoint to continue from, relative to the case "
+                      "file's folder; empty = start fresh.");
+    prm.leave_subsection();
     prm.leave_subsection();
   }
 
   sph::CaseDescription
-  parse_sph_parameters(dealii::ParameterHandler &prm,
-                       const std::filesystem::path &)
+  parse_sph_parameters(dealii::ParameterHandler    &prm,
+                       const std::filesystem::path &case_directory)
   {
     sph::CaseDescription d;
     prm.enter_subsection("SPH");
-    d.end_time = prm.get_double("End time");
+    d.dim         = static_cast<unsigned>(prm.get_integer("Dimension"));
+    d.end_time    = prm.get_double("End time");
+    d.dp          = prm.get_double("Particle spacing");
+    d.h_factor    = prm.get_double("Smoothing length factor");
+    d.domain      = box("Domain", prm.get("Domain"), d.dim);
+    d.gravity     = point("Gravity", prm.get("Gravity"), d.dim);
+    d.wall_layers = static_cast<unsigned>(prm.get_integer("Wall layers"));
+
+    prm.enter_subsection("Water");
+    d.phases.push_back(parse_phase(prm, "water"));
     prm.leave_subsection();
+    prm.enter_subsection("Air");
+    d.phases.push_back(parse_phase(prm, "air"));
+    prm.leave_subsection();
+
+    for (const auto &item : split(prm.get("Fill boxes"), '|'))
+      {
+        const auto [phase, rest] = tagged("Fill boxes", item);
+        sph::FillRegion f;
+        f.phase = phase;
+        f.box   = box("Fill boxes", rest, d.dim);
+        d.fills.push_back(f);
+      }
+    for (const auto &item : split(prm.get("Fill polygons"), '|'))
+      {
+        const auto [phase, rest] = tagged("Fill polygons", item);
+        sph::FillRegion f;
+        f.phase = phase;
+        f.shape = sph::FillRegion::Shape::polygon;
+        for (const auto &v : split(rest, ';'))
+          f.vertices.push_back(point("Fill polygons", v, 2));
+        d.fills.push_back(f);
+      }
+    for (const auto &item : split(prm.get("Fill spheres"), '|'))
+      {
+        const auto [phase, rest] = tagged("Fill spheres", item);
+        const auto c             = split(rest, ';');
+        if (c.size() != 2)
+          bad("Fill spheres", item, "a sphere is 'phase: centre ; radius'");
+        sph::FillRegion f;
+        f.phase  = phase;
+        f.shape  = sph::FillRegion::Shape::sphere;
+        f.centre = point("Fill spheres", c[0], d.dim);
+        f.radius = number("Fill spheres", c[1]);
+        d.fills.push_back(f);
+      }
+    if (!trim(prm.get("Tank")).empty())
+      for (const auto &w :
+           sph::open_tank_walls(box("Tank", prm.get("Tank"), d.dim),
+                                d.wall_layers * d.dp,
+                                d.dim))
+        d.wall_boxes.push_back(w);
+    for (const auto &item : split(prm.get("Wall boxes"), '|'))
+      d.wall_boxes.push_back(box("Wall boxes", item, d.dim));
+    for (const auto &item : split(prm.get("Wall polylines"), '|'))
+      {
+        std::vector<sph::Point3> line;
+        for (const auto &v : split(item, ';'))
+          line.push_back(point("Wall polylines", v, 2));
+        d.wall_polylines.push_back(line);
+      }
+    for (const auto &item : split(prm.get("Pressure boundaries"), '|'))
+      {
+        const auto [phase, rest] = tagged("Pressure boundaries", item);
+        const auto c             = split(rest, ';');
+        if (c.size() != 4)
+          bad("Pressure boundaries",
+              item,
+              "expected 'phase: lower ; upper ; z_ref ; t0:p0, t1:p1, ...'");
+        sph::PressureBoundaryDescription b;
+        b.phase = phase;
+        b.box   = box("Pressure boundaries", c[0] + ";" + c[1], d.dim);
+        b.reference_level = number("Pressure boundaries", c[2]);
+        b.times.clear();
+        b.pressures.clear();
+        for (const auto &tp : split(c[3], ','))
+          {
+            const auto colon = tp.find(':');
+            if (colon == std::string::npos)
+              bad("Pressure boundaries",
+                  item,
+                  "the table is 'time:pressure' pairs separated by commas");
+            b.times.push_back(
+              number("Pressure boundaries", trim(tp.substr(0, colon))));
+            b.pressures.push_back(
+              number("Pressure boundaries", trim(tp.substr(colon + 1))));
+          }
+        d.pressure_boundaries.push_back(b);
+      }
+
+    prm.enter_subsection("Numerics");
+    auto &n         = d.numerics;
+    n.density_model = prm.get("Density model");
+    n.normalisation_interval =
+      static_cast<unsigned>(prm.get_integer("Normalisation interval"));
+    n.pressure_gradient          = prm.get("Pressure gradient");
+    n.wall_condition             = prm.get("Wall condition");
+    n.beta_max                   = prm.get_double("Beta max");
+    n.av_alpha                   = prm.get_double("Artificial viscosity alpha");
+    n.av_beta                    = prm.get_double("Artificial viscosity beta");
+    n.xsph_epsilon               = prm.get_double("XSPH epsilon");
+    n.variable_smoothing_length  = prm.get_bool("Variable smoothing length");
+    n.laminar_viscosity          = prm.get_bool("Laminar viscosity");
+    n.cfl                        = prm.get_double("CFL number");
+    n.force_coefficient          = prm.get_double("Force coefficient");
+    n.min_time_step              = prm.get_double("Minimum time step");
+    n.max_time_step              = prm.get_double("Maximum time step");
+    n.background_pressure        = prm.get_double("Background pressure");
+    n.hydrostatic_initialisation = prm.get_bool("Hydrostatic initialisation");
+    prm.leave_subsection();
+
+    prm.enter_subsection("Output");
+    d.output_interval         = prm.get_double("Output interval");
+    d.checkpoint_interval     = prm.get_double("Checkpoint interval");
+    d.write_snapshots         = prm.get_bool("Write snapshots");
+    const std::string restart = trim(prm.get("Restart file"));
+    if (!restart.empty())
+      {
+        d.restart_file = std::filesystem::path(restart).is_absolute()
+                           ? std::filesystem::path(restart)
+                           : case_directory / restart;
+        if (!std::filesystem::exists(d.restart_file))
+          bad("Restart file",
+              restart,
+              "no such file (looked for '" + d.restart_file.string() + "')");
+      }
+    prm.leave_subsection();
+    prm.leave_subsection();
+
+    sph::validate(d);
     return d;
   }
 } // namespace seepfail::coupling

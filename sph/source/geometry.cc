@@ -274,6 +274,40 @@ namespace seepfail::sph
     return ps;
   }
 
+  std::vector<Box>
+  open_tank_walls(const Box &in, const double t, const unsigned int dim)
+  {
+    // Slightly thicker than the layers so that the last lattice row is in.
+    const double     e = t + 1e-9 * (1 + t);
+    std::vector<Box> walls;
+    const unsigned   up = dim - 1; // vertical axis
+    Box              floor;
+    for (unsigned d = 0; d < 3; ++d)
+      {
+        floor.lower[d] = d < dim ? in.lower[d] - e : 0;
+        floor.upper[d] = d < dim ? in.upper[d] + e : 0;
+      }
+    floor.upper[up] = in.lower[up];
+    walls.push_back(floor);
+    for (unsigned d = 0; d + 1 < dim; ++d)
+      for (int side = 0; side < 2; ++side)
+        {
+          Box w;
+          for (unsigned k = 0; k < 3; ++k)
+            {
+              w.lower[k] = k < dim ? in.lower[k] - e : 0;
+              w.upper[k] = k < dim ? in.upper[k] + e : 0;
+            }
+          w.lower[up] = in.lower[up];
+          if (side == 0)
+            w.upper[d] = in.lower[d];
+          else
+            w.lower[d] = in.upper[d];
+          walls.push_back(w);
+        }
+    return walls;
+  }
+
   template <int dim>
   SolverParameters<dim>
   solver_parameters(const CaseDescription &c)

@@ -30,6 +30,14 @@ namespace seepfail::sph
   ParticleSet<dim>
   build_particles(const CaseDescription &description);
 
+  /**
+   * @brief Wall boxes of an open-top tank whose inside is @p inside: a
+   *        floor and side walls (four in 3D) of @p thickness [m], reaching
+   *        @p thickness above the top of @p inside.
+   */
+  std::vector<Box>
+  open_tank_walls(const Box &inside, double thickness, unsigned int dim);
+
   /** @brief Solver parameters of a description. */
   template <int dim>
   SolverParameters<dim>
