@@ -1,1 +1,152 @@
+// Standalone SPH cases: input checks, output files, failure handling, 3D.
+#include "sph_test_cases.h"
+
+#include <seepfail/sph/output.h>
+
 #include <gtest/gtest.h>
+
+#include <fstream>
+
+using namespace seepfail;
+using namespace seepfail::sph;
+using namespace seepfail::sph::testing;
+
+namespace
+{
+  std::string
+  message_of(const CaseDescription &c)
+  {
+    try
+      {
+        validate(c);
+      }
+    catch (const std::runtime_error &e)
+      {
+        return e.what();
+      }
+    return "";
+  }
+} // namespace
+
+TEST(CaseDescription, RejectsAFillBoxOutsideTheDomainNamingTheEntry)
+{
+  auto c                  = dam_break_2d(0.05715, 0.05715 / 10);
+  c.fills[0].box.upper[0] = 10.0;
+  const auto m            = message_of(c);
+  EXPECT_NE(m.find("Fill boxes"), std::string::npos) << m;
+  EXPECT_NE(m.find("not inside the domain"), std::string::npos) << m;
+}
+
+TEST(CaseDescription, RejectsUnknownPhaseAndModelNames)
+{
+  auto c           = dam_break_2d(0.05715, 0.05715 / 10);
+  c.fills[0].phase = "mud";
+  EXPECT_NE(message_of(c).find("unknown phase 'mud'"), std::string::npos);
+  c                         = dam_break_2d(0.05715, 0.05715 / 10);
+  c.numerics.wall_condition = "sticky";
+  const auto m              = message_of(c);
+  EXPECT_NE(m.find("Wall condition"), std::string::npos) << m;
+  EXPECT_NE(m.find("no slip, free slip"), std::string::npos) << m;
+}
+
+TEST(CaseDescription, RejectsTooFewWallLayersForTheKernelSupport)
+{
+  auto c        = dam_break_2d(0.05715, 0.05715 / 10);
+  c.wall_layers = 2; // 2 dp < 2h = 2.6 dp
+  EXPECT_NE(message_of(c).find("Wall layers"), std::string::npos);
+}
+
+TEST(Geometry, WallNormalsPointIntoTheTankAndDepthsAreHalfSpacings)
+{
+  const auto c  = dam_break_2d(0.05715, 0.05715 / 10);
+  const auto ps = build_particles<2>(c);
+  for (std::size_t i = 0; i < ps.size(); ++i)
+    if (ps.kind[i] == ParticleKind::wall && ps.x[i][1] < 0 &&
+        ps.x[i][0] > 0.01 && ps.x[i][0] < 0.27)
+      {
+        // Floor: normal +y, depth (k + 1/2) dp for layer k.
+        EXPECT_NEAR(ps.normal[i][1], 1.0, 1e-12);
+        EXPECT_NEAR(ps.depth[i], -ps.x[i][1], 1e-9);
+      }
+}
+
+TEST(RunCase, WritesSnapshotsXdmfDiagnosticsAndSummary)
+{
+  auto c            = dam_break_2d(0.05715, 0.05715 / 10);
+  c.end_time        = 0.02;
+  c.output_interval = 0.01;
+  const auto   dir  = scratch_folder("run_case");
+  RunDirectory run(dir, "test", "test");
+  run_case(c, run);
+  run.finish();
+  for (const char *f : {"particles.xdmf",
+                        "particles_00000.h5",
+                        "particles_00002.h5",
+                        "sph_diagnostics.csv",
+                        "sph_checkpoint.bin",
+                        "summary.json"})
+    EXPECT_TRUE(std::filesystem::exists(dir / f)) << f;
+  const auto rho = read_snapshot_dataset(dir / "particles_00002.h5", "density");
+  const auto x = read_snapshot_dataset(dir / "particles_00002.h5", "position");
+  EXPECT_EQ(x.size(), 3 * rho.size());
+  EXPECT_EQ(run.results()["sph_mass_relative_error"].get<double>(), 0.0);
+  std::ifstream     xdmf(dir / "particles.xdmf");
+  const std::string text((std::istreambuf_iterator<char>(xdmf)),
+                         std::istreambuf_iterator<char>());
+  EXPECT_NE(text.find("particles_00002.h5:/position"), std::string::npos);
+  EXPECT_NE(text.find("CollectionType=\"Temporal\""), std::string::npos);
+}
+
+// Issue 4: a failing run stops with a message and keeps the last good
+// snapshot.
+TEST(RunCase, FailureKeepsTheLastGoodSnapshotAndRecordsTheMessage)
+{
+  auto c = dam_break_2d(0.05715, 0.05715 / 10);
+  // No right wall: the surge leaves the domain through x = 5a.
+  c.wall_boxes.pop_back();
+  c.end_time        = 1.0;
+  c.output_interval = 0.02;
+  const auto   dir  = scratch_folder("run_case_fail");
+  RunDirectory run(dir, "test", "test");
+  EXPECT_THROW(run_case(c, run), SphFailure);
+  const auto r = run.results();
+  ASSERT_TRUE(r.contains("sph_failure"));
+  const std::string m = r["sph_failure"];
+  EXPECT_NE(m.find("left the domain"), std::string::npos) << m;
+  const auto kept = r["sph_snapshots_kept"].get<std::size_t>();
+  EXPECT_GE(kept, 2u);
+  char name[32];
+  std::snprintf(name, sizeof(name), "particles_%05zu.h5", kept - 1);
+  EXPECT_TRUE(std::filesystem::exists(dir / name));
+  const auto t = read_snapshot_dataset(dir / name, "time");
+  EXPECT_GT(t.at(0), 0.0);
+}
+
+// Issue 4: 3D is a template argument away; a coarse 3D dam break runs,
+// keeps its mass and flows.
+TEST(RunCase, ThreeDimensionalDamBreakSmokeTest)
+{
+  CaseDescription c;
+  c.dim     = 3;
+  c.dp      = 0.02;
+  c.phases  = {water(20.0)};
+  c.gravity = {0, 0, -9.81};
+  const Box inside{{0, 0, 0}, {0.4, 0.2, 0.3}};
+  c.domain     = inside;
+  c.wall_boxes = open_tank_walls(inside, c.wall_layers * c.dp, 3);
+  FillRegion f;
+  f.box         = Box{{0, 0, 0}, {0.1, 0.2, 0.2}};
+  c.fills       = {f};
+  auto       ps = build_particles<3>(c);
+  Solver<3>  s(solver_parameters<3>(c), c.phases, ps);
+  const auto d0 = s.diagnostics();
+  s.advance_to(0.1);
+  const auto d1 = s.diagnostics();
+  EXPECT_EQ(d1.phase_mass[0], d0.phase_mass[0]);
+  EXPECT_GT(d1.max_speed, 0.5);
+  double x_front = 0;
+  for (std::size_t i = 0; i < s.particles().size(); ++i)
+    if (s.particles().kind[i] == ParticleKind::fluid)
+      x_front = std::max(x_front, s.particles().x[i][0]);
+  EXPECT_GT(x_front, 0.15);
+}
