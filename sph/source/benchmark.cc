@@ -1,0 +1,171 @@
+// `seepfail bench sph`: particle-steps/s, pairs/s, time split, memory.
+#include <seepfail/sph/benchmark.h>
+#include <seepfail/sph/geometry.h>
+
+#include <omp.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <iomanip>
+
+namespace seepfail::sph
+{
+  namespace
+  {
+    PhaseProperties
+    benchmark_water(const double c0)
+    {
+      PhaseProperties w;
+      w.name      = "water";
+      w.c0        = c0;
+      w.viscosity = 1.0e-3;
+      return w;
+    }
+
+    /** 2D dam break: column a x 2a, a = 0.05715 m, tank 5a x 3a. */
+    CaseDescription
+    dam_break_2d(const double n_particles)
+    {
+      CaseDescription c;
+      const double    a = 0.05715;
+      c.dim             = 2;
+      c.dp              = a / std::sqrt(n_particles / 2.0);
+      c.phases          = {benchmark_water(22.0)};
+      const Box inside{{0, 0, 0}, {5 * a, 3 * a, 0}};
+      c.domain     = inside;
+      c.wall_boxes = open_tank_walls(inside, c.wall_layers * c.dp, 2);
+      FillRegion f;
+      f.box               = Box{{0, 0, 0}, {a, 2 * a, 0}};
+      c.fills             = {f};
+      c.numerics.av_alpha = 0.1;
+      return c;
+    }
+
+    /** The 3D dam break with a square obstacle (see benchmark.h). */
+    CaseDescription
+    dam_break_3d(const double dp)
+    {
+      CaseDescription c;
+      c.dim         = 3;
+      c.dp          = dp;
+      c.h_factor    = std::sqrt(3.0);
+      c.wall_layers = 4; // support 2h = 3.46 dp
+      c.gravity     = {0, 0, -9.81};
+      c.phases      = {benchmark_water(33.7)};
+      const Box tank{{0, 0, 0}, {1.6, 0.67, 0.4}};
+      c.domain     = Box{{0, 0, 0}, {1.6, 0.67, 0.8}};
+      c.wall_boxes = open_tank_walls(tank, c.wall_layers * dp, 3);
+      c.wall_boxes.push_back(Box{{0.9, 0.24, 0}, {1.02, 0.36, 0.45}});
+      FillRegion f;
+      f.box               = Box{{0, 0, 0}, {0.4, 0.67, 0.3}};
+      c.fills             = {f};
+      c.numerics.cfl      = 0.2;
+      c.numerics.av_alpha = 0.1;
+      return c;
+    }
+
+    template <int dim>
+    SphBenchmarkResult
+    time_case(const std::string     &name,
+              const CaseDescription &c,
+              const unsigned long    steps,
+              const double           flow_time)
+    {
+      using Clock = std::chrono::steady_clock;
+      SphBenchmarkResult r;
+      r.name = name;
+      Solver<dim> solver(solver_parameters<dim>(c),
+                         c.phases,
+                         build_particles<dim>(c));
+      for (const auto k : solver.particles().kind)
+        (k == ParticleKind::fluid ? r.fluid_particles : r.wall_particles)++;
+      std::vector<double> step_s;
+      const auto          start = Clock::now();
+      auto                one   = [&]() {
+        const auto t0 = Clock::now();
+        solver.step();
+        step_s.push_back(
+          std::chrono::duration<double>(Clock::now() - t0).count());
+      };
+      if (flow_time > 0)
+        while (solver.time() < flow_time)
+          one();
+      else
+        for (unsigned long k = 0; k < steps; ++k)
+          one();
+      r.wall_s = std::chrono::duration<double>(Clock::now() - start).count();
+      const auto &t    = solver.timings();
+      r.steps          = t.steps;
+      const double per = 1e3 / double(std::max(1ul, t.steps));
+      r.particle_steps_per_s =
+        double(r.fluid_particles) * double(t.steps) / r.wall_s;
+      r.pairs_per_s         = double(t.pairs) / r.wall_s;
+      r.neighbour_search_ms = t.neighbour_search * per;
+      r.density_ms          = t.density * per;
+      r.forces_ms           = t.forces * per;
+      r.integration_ms      = t.integration * per;
+      std::sort(step_s.begin(), step_s.end());
+      r.median_step_ms = step_s.empty() ? 0 : 1e3 * step_s[step_s.size() / 2];
+      r.bytes_per_particle = solver.bytes_per_particle();
+      return r;
+    }
+
+    void
+    print(std::ostream &out, const SphBenchmarkResult &r, unsigned threads)
+    {
+      out << std::fixed << std::setprecision(3);
+      out << "sph benchmark: " << r.name << "\n"
+          << "  particles            " << r.fluid_particles << " fluid + "
+          << r.wall_particles << " wall, " << threads << " threads\n"
+          << "  steps                " << r.steps << " in " << r.wall_s
+          << " s (median step " << r.median_step_ms << " ms)\n"
+          << "  particle-steps/s     " << r.particle_steps_per_s / 1e6
+          << " million (fluid particles)\n"
+          << "  pair interactions/s  " << r.pairs_per_s / 1e6
+          << " million (force loop, i != j within 2h)\n"
+          << "  per step [ms]        neighbour search " << r.neighbour_search_ms
+          << ", density " << r.density_ms << ", forces " << r.forces_ms
+          << ", integration " << r.integration_ms << "\n"
+          << "  bytes per particle   " << std::setprecision(0)
+          << r.bytes_per_particle << "\n";
+    }
+  } // namespace
+
+  std::vector<SphBenchmarkResult>
+  run_sph_benchmark(const SphBenchmarkOptions &o, std::ostream &out)
+  {
+    const int previous = omp_get_max_threads();
+    omp_set_num_threads(int(std::max(1u, o.threads)));
+    std::vector<SphBenchmarkResult> results;
+    try
+      {
+        if (o.run_2d)
+          {
+            results.push_back(time_case<2>("2D dam break (Martin & Moyce "
+                                           "column, a x 2a)",
+                                           dam_break_2d(o.particles_2d),
+                                           o.steps_2d,
+                                           0.0));
+            print(out, results.back(), o.threads);
+          }
+        if (o.run_3d)
+          {
+            results.push_back(time_case<3>(
+              "3D dam break with obstacle (1.6 x 0.67 x 0.4 m tank, dp = " +
+                std::to_string(o.dp_3d) + " m)",
+              dam_break_3d(o.dp_3d),
+              0,
+              o.flow_time_3d));
+            print(out, results.back(), o.threads);
+          }
+      }
+    catch (...)
+      {
+        omp_set_num_threads(previous);
+        throw;
+      }
+    omp_set_num_threads(previous);
+    return results;
+  }
+} // namespace seepfail::sph
