@@ -73,6 +73,11 @@ namespace seepfail::sph
     // step() stops a run that goes beyond).
     h_max = prm.variable_smoothing_length ? 1.25 * h0max : h0max;
     grid.setup(lower, upper, CubicSplineKernel<dim>::support(h_max));
+    // Slots of the pair list: 1.5 times the lattice neighbours in 2 h_max.
+    const double reach    = 2.0 * h_max / prm.dp;
+    const double expected = dim == 2 ? M_PI * reach * reach
+                                     : 4.0 / 3.0 * M_PI * reach * reach * reach;
+    nbr_cap               = static_cast<std::uint32_t>(1.5 * expected) + 8;
 
     sort_particles();
     if (prm.variable_smoothing_length)
@@ -177,14 +182,28 @@ namespace seepfail::sph
     const double      h_const     = prm.h_factor * prm.dp;
     const double      inv_h_const = 1.0 / h_const;
     const double      dw_const    = K::alpha(inv_h_const) * inv_h_const;
-#pragma omp parallel for schedule(dynamic, 128) if (n > parallel_threshold)
+    // The pairs found here are kept (fixed slots per particle) for the force
+    // loop of the same step: the positions do not change in between.  With
+    // a variable h the list radius has 10 % of margin for the h update.
+    const double list_factor = variable_h ? 4.0 * 1.21 : 4.0;
+    nbr_count.resize(n);
+    std::uint32_t overflow = 0;
+  search:
+    nbr.resize(n * std::size_t(nbr_cap));
+    const std::uint32_t cap = nbr_cap;
+#pragma omp parallel for schedule(dynamic, 128) \
+  reduction(max                                 \
+            : overflow) if (n > parallel_threshold)
     for (std::size_t i = 0; i < n; ++i)
       {
         if (ps.kind[i] != ParticleKind::fluid)
           {
-            ps.drho[i] = 0;
+            ps.drho[i]   = 0;
+            nbr_count[i] = 0;
             continue;
           }
+        std::uint32_t *list  = nbr.data() + i * cap;
+        std::uint32_t  count = 0;
         std::array<std::uint32_t, 2 * (dim == 2 ? 3 : 9)> ranges;
         grid.neighbour_ranges(grid.particle_cell(i), ranges);
         const Vec<dim> xi  = ps.x[i];
@@ -199,7 +218,12 @@ namespace seepfail::sph
               double         hij = h_const;
               if constexpr (variable_h)
                 hij = 0.5 * (hi + ps.h[j]);
-              if (r2 >= 4.0 * hij * hij || j == i || r2 < 1e-24 * hij * hij)
+              if (r2 >= list_factor * hij * hij || j == i)
+                continue;
+              if (count < cap)
+                list[count] = j;
+              ++count;
+              if (r2 >= 4.0 * hij * hij || r2 < 1e-24 * hij * hij)
                 continue;
               const double r = std::sqrt(r2);
               double       F;
@@ -211,7 +235,16 @@ namespace seepfail::sph
                 ps.kind[j] == ParticleKind::fluid ? Vec<dim>(vi - ps.v[j]) : vi;
               sum += ps.m[j] / ps.rho[j] * F * vij.dot(rij);
             }
-        ps.drho[i] = ps.rho[i] * sum;
+        ps.drho[i]   = ps.rho[i] * sum;
+        nbr_count[i] = count;
+        overflow     = std::max(overflow, count);
+      }
+    if (overflow > nbr_cap)
+      {
+        // Rare (strong compression): widen the slots and search again.
+        nbr_cap  = overflow + overflow / 4 + 4;
+        overflow = 0;
+        goto search;
       }
     if (step_dt > 0)
       {
@@ -232,6 +265,13 @@ namespace seepfail::sph
     using K              = CubicSplineKernel<dim>;
     const std::size_t n  = ps.size();
     const double      pb = prm.background_pressure;
+    // Fluid particles before each sorted index: a range [a, b) holds fluid
+    // iff fluid_before[b] > fluid_before[a].
+    fluid_before.resize(n + 1);
+    fluid_before[0] = 0;
+    for (std::size_t i = 0; i < n; ++i)
+      fluid_before[i + 1] =
+        fluid_before[i] + (ps.kind[i] == ParticleKind::fluid ? 1 : 0);
 #pragma omp parallel for schedule(dynamic, 256) if (n > parallel_threshold)
     for (std::size_t i = 0; i < n; ++i)
       {
@@ -239,6 +279,15 @@ namespace seepfail::sph
           continue;
         std::array<std::uint32_t, 2 * (dim == 2 ? 3 : 9)> ranges;
         grid.neighbour_ranges(grid.particle_cell(i), ranges);
+        // Dry walls (no fluid in the neighbour cells) keep the background.
+        bool wet = false;
+        for (std::size_t k = 0; k < ranges.size(); k += 2)
+          wet = wet || fluid_before[ranges[k + 1]] > fluid_before[ranges[k]];
+        if (!wet)
+          {
+            ps.p[i] = pb;
+            continue;
+          }
         const Vec<dim> xi = ps.x[i];
         double         sw = 0, spw = 0;
         Vec<dim>       srw = Vec<dim>::Zero();
@@ -286,18 +335,21 @@ namespace seepfail::sph
     const double   d_min    = 0.05 * prm.dp;
     const Vec<dim> gravity  = prm.gravity;
 
-    const Vec<dim>     *X    = ps.x.data();
-    const Vec<dim>     *V    = ps.v.data();
-    const Vec<dim>     *N    = ps.normal.data();
-    const double       *RHO  = ps.rho.data();
-    const double       *P    = ps.p.data();
-    const double       *M    = ps.m.data();
-    const double       *H    = ps.h.data();
-    const double       *DEP  = ps.depth.data();
-    const std::uint8_t *PH   = ps.phase.data();
-    const ParticleKind *KIND = ps.kind.data();
-    Vec<dim>           *A    = ps.a.data();
-    Vec<dim>           *XS   = ps.v_xsph.data();
+    const Vec<dim>      *X      = ps.x.data();
+    const Vec<dim>      *V      = ps.v.data();
+    const Vec<dim>      *N      = ps.normal.data();
+    const double        *RHO    = ps.rho.data();
+    const double        *P      = ps.p.data();
+    const double        *M      = ps.m.data();
+    const double        *H      = ps.h.data();
+    const double        *DEP    = ps.depth.data();
+    const std::uint8_t  *PH     = ps.phase.data();
+    const ParticleKind  *KIND   = ps.kind.data();
+    const std::uint32_t *NBR    = nbr.data();
+    const std::uint32_t *NCOUNT = nbr_count.data();
+    const std::size_t    cap    = nbr_cap;
+    Vec<dim>            *A      = ps.a.data();
+    Vec<dim>            *XS     = ps.v_xsph.data();
 
     // Small per-phase tables, read by index in the loop.
     std::array<double, 8> mu{}, coh{}, cs{};
@@ -334,97 +386,98 @@ namespace seepfail::sph
         Vec<dim>           xsph        = Vec<dim>::Zero();
         unsigned long      local_pairs = 0;
 
-        for (std::size_t k = 0; k < ranges.size(); k += 2)
-          for (std::uint32_t j = ranges[k]; j < ranges[k + 1]; ++j)
-            {
-              const Vec<dim> rij = xi - X[j];
-              const double   r2  = rij.squaredNorm();
-              double         hij = h_const;
-              if constexpr (variable_h)
-                hij = 0.5 * (hi + H[j]);
-              if (r2 >= 4.0 * hij * hij || j == i)
-                continue;
-              ++local_pairs;
-              const double r     = std::sqrt(r2);
-              const double inv_h = 1.0 / hij;
-              double       alpha = alpha_const;
-              if constexpr (variable_h)
-                alpha = K::alpha(inv_h);
-              const double s = r * inv_h;
-              // F = (dW/dr)/r, so that grad_i W_ij = F r_ij.
-              const double   F    = r > 1e-12 * hij
-                                      ? alpha * inv_h * K::shape_derivative(s) / r
-                                      : 0.0;
-              const Vec<dim> grad = F * rij;
-              const double   h2   = hij * hij;
+        const std::uint32_t *list  = NBR + i * cap;
+        const std::uint32_t  count = NCOUNT[i];
+        for (std::uint32_t q = 0; q < count; ++q)
+          {
+            const std::uint32_t j   = list[q];
+            const Vec<dim>      rij = xi - X[j];
+            const double        r2  = rij.squaredNorm();
+            double              hij = h_const;
+            if constexpr (variable_h)
+              hij = 0.5 * (hi + H[j]);
+            if (r2 >= 4.0 * hij * hij)
+              continue;
+            ++local_pairs;
+            const double r     = std::sqrt(r2);
+            const double inv_h = 1.0 / hij;
+            double       alpha = alpha_const;
+            if constexpr (variable_h)
+              alpha = K::alpha(inv_h);
+            const double s = r * inv_h;
+            // F = (dW/dr)/r, so that grad_i W_ij = F r_ij.
+            const double   F    = r > 1e-12 * hij
+                                    ? alpha * inv_h * K::shape_derivative(s) / r
+                                    : 0.0;
+            const Vec<dim> grad = F * rij;
+            const double   h2   = hij * hij;
 
-              if (KIND[j] == ParticleKind::fluid)
-                {
-                  const Vec<dim> vij   = vi - V[j];
-                  const double   vdotr = vij.dot(rij);
-                  const double   rhoj  = RHO[j];
-                  const double   mj    = M[j];
-                  // Pressure, P3 eq. 2.3.14 (or its multiphase form).
-                  const double cp =
-                    multiphase
-                      ? mj * (pi + P[j]) * inv_rhoi / rhoj
-                      : mj * (pi * inv_rhoi * inv_rhoi + P[j] / (rhoj * rhoj));
-                  acc -= cp * grad;
-                  if (laminar)
-                    acc += ViscosityMorris1997::factor(mj,
-                                                       mui + mu[PH[j]],
-                                                       rhoi,
-                                                       rhoj,
-                                                       F * r2,
-                                                       r2,
-                                                       h2) *
-                           vij;
-                  if (PH[j] == phi)
-                    {
-                      const double rho_mean = 0.5 * (rhoi + rhoj);
-                      if (use_av)
-                        acc -= mj * av.pi(vdotr, r2, hij, ci, rho_mean) * grad;
-                      if (cohi != 0)
-                        acc += SurfaceTensionNugentPosch2000::factor(cohi, mj) *
-                               grad;
-                      if (eps_xsph > 0)
-                        xsph += XsphMonaghan1989::factor(eps_xsph,
-                                                         mj,
-                                                         rho_mean,
-                                                         alpha * K::shape(s)) *
-                                vij;
-                    }
-                }
-              else
-                {
-                  // Dummy wall (or pressure) particle B, P3 2.7: the
-                  // extrapolated relative velocity v_aB = beta v_a with
-                  // beta = min(beta_max, 1 + d_B/d_a) (eqs. 2.7.1-2.7.2).
-                  const double   VB = M[j] / RHO[j];
-                  const Vec<dim> nB = N[j];
-                  const double   pB = P[j];
-                  acc -= VB * (pi + pB) * inv_rhoi * grad;
-                  if (KIND[j] != ParticleKind::wall)
-                    continue;
-                  const double   d_a  = std::max(rij.dot(nB) - DEP[j], d_min);
-                  const double   beta = std::min(beta_max, 1.0 + DEP[j] / d_a);
-                  const Vec<dim> vaB  = no_slip
-                                          ? Vec<dim>(beta * vi)
-                                          : Vec<dim>(beta * vi.dot(nB) * nB);
-                  if (laminar)
-                    acc += ViscosityMorris1997::factor(rhoi * VB,
-                                                       2.0 * mui,
-                                                       rhoi,
-                                                       rhoi,
-                                                       F * r2,
-                                                       r2,
-                                                       h2) *
-                           vaB;
-                  if (use_av)
-                    acc -=
-                      rhoi * VB * av.pi(vaB.dot(rij), r2, hij, ci, rhoi) * grad;
-                }
-            }
+            if (KIND[j] == ParticleKind::fluid)
+              {
+                const Vec<dim> vij   = vi - V[j];
+                const double   vdotr = vij.dot(rij);
+                const double   rhoj  = RHO[j];
+                const double   mj    = M[j];
+                // Pressure, P3 eq. 2.3.14 (or its multiphase form).
+                const double cp =
+                  multiphase
+                    ? mj * (pi + P[j]) * inv_rhoi / rhoj
+                    : mj * (pi * inv_rhoi * inv_rhoi + P[j] / (rhoj * rhoj));
+                acc -= cp * grad;
+                if (laminar)
+                  acc += ViscosityMorris1997::factor(mj,
+                                                     mui + mu[PH[j]],
+                                                     rhoi,
+                                                     rhoj,
+                                                     F * r2,
+                                                     r2,
+                                                     h2) *
+                         vij;
+                if (PH[j] == phi)
+                  {
+                    const double rho_mean = 0.5 * (rhoi + rhoj);
+                    if (use_av)
+                      acc -= mj * av.pi(vdotr, r2, hij, ci, rho_mean) * grad;
+                    if (cohi != 0)
+                      acc +=
+                        SurfaceTensionNugentPosch2000::factor(cohi, mj) * grad;
+                    if (eps_xsph > 0)
+                      xsph += XsphMonaghan1989::factor(eps_xsph,
+                                                       mj,
+                                                       rho_mean,
+                                                       alpha * K::shape(s)) *
+                              vij;
+                  }
+              }
+            else
+              {
+                // Dummy wall (or pressure) particle B, P3 2.7: the
+                // extrapolated relative velocity v_aB = beta v_a with
+                // beta = min(beta_max, 1 + d_B/d_a) (eqs. 2.7.1-2.7.2).
+                const double   VB = M[j] / RHO[j];
+                const Vec<dim> nB = N[j];
+                const double   pB = P[j];
+                acc -= VB * (pi + pB) * inv_rhoi * grad;
+                if (KIND[j] != ParticleKind::wall)
+                  continue;
+                const double   d_a  = std::max(rij.dot(nB) - DEP[j], d_min);
+                const double   beta = std::min(beta_max, 1.0 + DEP[j] / d_a);
+                const Vec<dim> vaB  = no_slip ? Vec<dim>(beta * vi)
+                                              : Vec<dim>(beta * vi.dot(nB) * nB);
+                if (laminar)
+                  acc += ViscosityMorris1997::factor(rhoi * VB,
+                                                     2.0 * mui,
+                                                     rhoi,
+                                                     rhoi,
+                                                     F * r2,
+                                                     r2,
+                                                     h2) *
+                         vaB;
+                if (use_av)
+                  acc -=
+                    rhoi * VB * av.pi(vaB.dot(rij), r2, hij, ci, rhoi) * grad;
+              }
+          }
         A[i]  = acc + gravity;
         XS[i] = xsph;
         pairs += local_pairs;

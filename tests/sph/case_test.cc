@@ -150,3 +150,58 @@ TEST(RunCase, ThreeDimensionalDamBreakSmokeTest)
       x_front = std::max(x_front, s.particles().x[i][0]);
   EXPECT_GT(x_front, 0.15);
 }
+
+namespace
+{
+  /** Water column on an open pressure boundary that carries p(t). */
+  double
+  mean_vertical_speed_on_pressure_boundary(double p_bottom, double t_end)
+  {
+    const double    L = 0.05, H = 0.05, dp = 0.0025;
+    CaseDescription c;
+    c.dp           = dp;
+    c.phases       = {water(15.0)};
+    const double t = c.wall_layers * dp + 1e-9;
+    c.domain       = Box{{0, 0, 0}, {L, 3 * H, 0}};
+    c.wall_boxes   = {Box{{-t, -t, 0}, {0, 3 * H + t, 0}},
+                      Box{{L, -t, 0}, {L + t, 3 * H + t, 0}}};
+    PressureBoundaryDescription b;
+    b.box                 = Box{{0, -t, 0}, {L, 0, 0}};
+    b.reference_level     = 0.0;
+    b.times               = {0.0, 1.0};
+    b.pressures           = {p_bottom, p_bottom};
+    c.pressure_boundaries = {b};
+    FillRegion f;
+    f.box   = Box{{0, 0, 0}, {L, H, 0}};
+    c.fills = {f};
+    Solver<2> s(solver_parameters<2>(c), c.phases, build_particles<2>(c));
+    s.advance_to(t_end);
+    double m = 0, mv = 0;
+    for (std::size_t i = 0; i < s.particles().size(); ++i)
+      if (s.particles().kind[i] == ParticleKind::fluid)
+        {
+          m += s.particles().m[i];
+          mv += s.particles().m[i] * s.particles().v[i][1];
+        }
+    return mv / m;
+  }
+} // namespace
+
+// The open pressure boundary imposes a head: with p = rho g H at its top the
+// column above it stays at rest; with 1.5 rho g H it is pushed up (rigid
+// column: dv/dt = 0.5 g).  The boundary does not create particles yet (no
+// inflow), so the lifted column later detaches from it: the check is on the
+// first 10 ms.
+TEST(PressureBoundary, HydrostaticHeadHoldsTheColumnAndAHigherHeadLiftsIt)
+{
+  const double rho_g_H = 1000 * 9.81 * 0.05;
+  const double rest    = mean_vertical_speed_on_pressure_boundary(rho_g_H, 0.1);
+  const double lifted =
+    mean_vertical_speed_on_pressure_boundary(1.5 * rho_g_H, 0.01);
+  std::cout << "mean vertical speed: hydrostatic head " << rest
+            << " m/s after 0.1 s; 1.5 x head " << lifted
+            << " m/s after 0.01 s (rigid column " << 0.5 * 9.81 * 0.01
+            << " m/s)\n";
+  EXPECT_LT(std::abs(rest), 0.005);
+  EXPECT_GT(lifted, 0.25 * 0.5 * 9.81 * 0.01);
+}

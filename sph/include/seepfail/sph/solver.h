@@ -261,8 +261,11 @@ namespace seepfail::sph
     std::vector<PhaseProperties> phase_table;
     ParticleSet<dim>             ps;
     CellGrid<dim>                grid;
-    std::vector<double>          sound_speed;      ///< per phase [m/s]
-    std::vector<double>          pressure_of_wall; ///< scratch
+    std::vector<double>          sound_speed; ///< per phase [m/s]
+    std::vector<std::uint32_t>   nbr;       ///< pair list, nbr_cap per particle
+    std::vector<std::uint32_t>   nbr_count; ///< pairs listed per particle
+    std::uint32_t                nbr_cap = 0;  ///< slots per particle
+    std::vector<std::uint32_t>   fluid_before; ///< fluid prefix count
     double                       t     = 0;
     double                       dt    = 0;
     unsigned long                steps = 0;
