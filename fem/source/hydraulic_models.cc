@@ -35,7 +35,7 @@ namespace seepfail::fem
     // log1p/expm1 so that dry soil keeps a positive, smooth k_r.
     const double x    = std::pow(se, 1.0 / m);
     const double term = -std::expm1(m * std::log1p(-std::min(x, 1.0 - 1e-16)));
-    return std::max(std::pow(se, L) * term * term, 1e-20);
+    return std::max(std::pow(se, L) * term * term, min_relative_conductivity);
   }
 
   BrooksCorey::BrooksCorey(double air_entry_head, double lambda)
@@ -60,7 +60,7 @@ namespace seepfail::fem
   {
     return std::max(std::pow(effective_saturation(psi),
                              (2.0 + 3.0 * lambda) / lambda),
-                    1e-20);
+                    min_relative_conductivity);
   }
 
   SeedConductivity::SeedConductivity(double alpha,

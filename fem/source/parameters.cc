@@ -344,7 +344,7 @@ namespace seepfail::fem
                         Double(0, 1),
                         "Step reduction after a failed step [-].");
       prm.declare_entry("Easy iterations",
-                        "4",
+                        "6",
                         Integer(1),
                         "Picard iterations at or below which the step grows.");
       prm.declare_entry("Output interval",
@@ -386,6 +386,11 @@ namespace seepfail::fem
                       "1.0",
                       Double(0, 1),
                       "Picard under-relaxation factor [-].");
+    prm.declare_entry("Maximum update",
+                      "0",
+                      Double(0),
+                      "Largest change of psi per Picard iteration [m]; "
+                      "larger updates are clipped (0: no clipping).");
     prm.leave_subsection();
 
     prm.enter_subsection("Linear solver");
@@ -575,6 +580,7 @@ namespace seepfail::fem
     solver.max_iterations = prm.get_integer("Maximum iterations");
     solver.tolerance      = prm.get_double("Tolerance");
     solver.relaxation     = prm.get_double("Relaxation");
+    solver.max_update     = prm.get_double("Maximum update");
     prm.leave_subsection();
     prm.enter_subsection("Linear solver");
     solver.linear_solver         = prm.get("Solver");

@@ -16,7 +16,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <fstream>
+#include <iostream>
 #include <limits>
 #include <stdexcept>
 
@@ -34,6 +36,10 @@ namespace seepfail::fem
 
   namespace
   {
+    /// Active-set changes of one boundary node within a time step before
+    /// it is held at psi = 0.
+    constexpr unsigned int max_switches_per_step = 4;
+
     std::shared_ptr<HydraulicModel>
     make_model(const SoilParameters &p, double theta_s)
     {
@@ -93,6 +99,8 @@ namespace seepfail::fem
       for (const auto &g : prm.boundaries[b].physical_groups)
         slot_of_boundary[prm.mesh.face_groups.at(g)] = b;
     inflow_rate.assign(prm.boundaries.size(), 0.0);
+    if (const char *v = std::getenv("SEEPFAIL_FEM_VERBOSE"))
+      verbose = std::string(v) == "1";
     make_mesh();
   }
 
@@ -413,8 +421,20 @@ namespace seepfail::fem
             default:
               node.fixed = false;
           }
-        if (node.fixed != was_fixed && owned.is_element(i))
-          ++switches;
+        if (node.fixed != was_fixed)
+          {
+            // a node that keeps flipping (the exit point of a seepage
+            // face sits between two nodes) is held at psi = 0
+            if (++node.switches > max_switches_per_step)
+              {
+                node.fixed     = true;
+                node.psi_fixed = 0;
+                if (was_fixed)
+                  continue;
+              }
+            if (owned.is_element(i))
+              ++switches;
+          }
       }
     return Utilities::MPI::sum(switches, comm);
   }
@@ -653,6 +673,8 @@ namespace seepfail::fem
     const double   t_new = current_time + dt;
     const double   omega = parameters.solver.relaxation;
     auto           saved = nodes;
+    for (auto &n : nodes)
+      n.second.switches = 0;
     update_boundary_nodes(t_new, false);
     PETScWrappers::MPI::Vector previous(owned, comm);
     for (unsigned int it = 1; it <= parameters.solver.max_iterations; ++it)
@@ -674,12 +696,31 @@ namespace seepfail::fem
             psi_owned.sadd(omega, 1 - omega, previous);
             constraints.distribute(psi_owned);
           }
+        const double limit = parameters.solver.max_update;
+        if (limit > 0)
+          {
+            // clip the Picard update: dry nodes can otherwise jump by
+            // orders of magnitude before the iteration settles
+            PetscScalar *x, *y;
+            PetscInt     n_local;
+            VecGetLocalSize(psi_owned, &n_local);
+            VecGetArray(psi_owned, &x);
+            VecGetArray(previous, &y);
+            for (PetscInt k = 0; k < n_local; ++k)
+              x[k] = y[k] + std::clamp(x[k] - y[k], -limit, limit);
+            VecRestoreArray(previous, &y);
+            VecRestoreArray(psi_owned, &x);
+            constraints.distribute(psi_owned);
+          }
         previous -= psi_owned;
         stats.last_change = previous.linfty_norm();
         psi               = psi_owned;
         assemble_residual(dt);
         const unsigned int switches = update_boundary_nodes(t_new, true);
         stats.nonlinear_iterations  = it;
+        if (verbose && Utilities::MPI::this_mpi_process(comm) == 0)
+          std::cerr << "    it " << it << ": change " << stats.last_change
+                    << " m, " << switches << " switches\n";
         if (!std::isfinite(stats.last_change))
           break;
         if (stats.last_change < parameters.solver.tolerance && switches == 0)
@@ -688,6 +729,12 @@ namespace seepfail::fem
             break;
           }
       }
+    if (verbose && Utilities::MPI::this_mpi_process(comm) == 0)
+      std::cerr << "[fem] t = " << t_new << " dt = " << dt << ": "
+                << (stats.converged ? "converged" : "FAILED") << " in "
+                << stats.nonlinear_iterations << " its, last change "
+                << stats.last_change << " m, " << stats.linear_iterations
+                << " linear its\n";
     total_nonlinear += stats.nonlinear_iterations;
     total_linear += stats.linear_iterations;
     if (!stats.converged)
@@ -791,6 +838,9 @@ namespace seepfail::fem
           }
         if (s.nonlinear_iterations <= tp.easy_iters)
           dt = std::min(dt * tp.growth, tp.max_step);
+        else if (s.nonlinear_iterations >
+                 0.7 * parameters.solver.max_iterations)
+          dt = std::max(dt * 0.7, tp.min_step);
       }
     if (steady || tp.output_every > 0)
       output();

@@ -1,5 +1,8 @@
 # FEM seepage tests (GoogleTest).  Validation tests compare with closed-form
 # or published numbers; each test says where its number comes from.
 seepfail_add_test(fem_validation_tests LABEL validation
-  SOURCES fem_test_main.cc test_harr.cc
+  SOURCES fem_test_main.cc test_harr.cc test_dupuit.cc test_celia.cc test_manufactured.cc
+  LIBRARIES seepfail_fem)
+seepfail_add_test(fem_unit_tests LABEL unit
+  SOURCES fem_test_main.cc test_hydraulic_models.cc test_parameters.cc test_smoke.cc
   LIBRARIES seepfail_fem)

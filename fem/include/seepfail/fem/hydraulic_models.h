@@ -17,6 +17,13 @@
 namespace seepfail::fem
 {
   /**
+   * @brief Floor of k_r [-]: dry soil keeps this much conductivity so that
+   *        the Picard matrix stays well conditioned (10^-9 of K_s carries
+   *        no water that matters over any time of these analyses).
+   */
+  constexpr double min_relative_conductivity = 1e-9;
+
+  /**
    * @brief A retention curve \f$S_e(\psi)\f$ and a relative conductivity
    *        \f$k_r(\psi)\f$, both dimensionless in [0, 1].
    */

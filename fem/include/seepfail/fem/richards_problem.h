@@ -145,9 +145,11 @@ namespace seepfail::fem
      * @return false if no process owns a cell containing @p p.
      */
     bool
-                  evaluate(const dealii::Point<dim> &p,
-                           double                   &psi_value,
-                           dealii::Tensor<1, dim>   &grad_h) const;
+    evaluate(const dealii::Point<dim> &p,
+             double                   &psi_value,
+             dealii::Tensor<1, dim>   &grad_h) const;
+    /** @brief Print every step to std::cerr (also SEEPFAIL_FEM_VERBOSE=1). */
+    bool          verbose         = false;
     unsigned long n_steps         = 0; ///< accepted steps
     unsigned long total_nonlinear = 0; ///< Picard iterations
     unsigned long total_linear    = 0; ///< Krylov iterations
@@ -176,6 +178,7 @@ namespace seepfail::fem
       dealii::Point<dim> point;
       bool               fixed     = false; ///< ψ prescribed now
       double             psi_fixed = 0;     ///< the prescribed ψ [m]
+      unsigned int       switches  = 0;     ///< active-set changes this step
     };
 
     void

@@ -135,11 +135,12 @@ namespace seepfail::fem
   /** @brief `subsection Nonlinear solver` and `Linear solver`. */
   struct SolverParameters
   {
-    unsigned int max_iterations        = 50;
-    double       tolerance             = 1e-7; ///< max |Δψ| [m]
-    double       relaxation            = 1.0;
-    std::string  linear_solver         = "cg";
-    double       linear_tolerance      = 1e-10;
+    unsigned int max_iterations   = 50;
+    double       tolerance        = 1e-7; ///< max |Δψ| [m]
+    double       relaxation       = 1.0;
+    double       max_update       = 0; ///< clip of |Δψ| per iteration [m]
+    std::string  linear_solver    = "cg";
+    double       linear_tolerance = 1e-10;
     unsigned int linear_max_iterations = 1000;
     double       amg_threshold         = 0.25;
   };
