@@ -3,6 +3,32 @@
  * @brief The case file's SPH subsections: declared here, in the coupling
  *        library, because the SPH library must not know deal.II's
  *        ParameterHandler.  Parsing fills a plain sph::CaseDescription.
+ *
+ * Layout (every entry has a doc string with units; `seepfail params`):
+ * @code
+ * set Analysis = sph
+ * subsection SPH
+ *   set Dimension        = 2
+ *   set End time         = 0.3                  # [s]
+ *   set Particle spacing = 0.0014288            # dp [m]
+ *   set Domain           = 0,0 ; 0.28575,0.2    # lower ; upper [m]
+ *   set Tank             = 0,0 ; 0.28575,0.2    # open tank walls around it
+ *   set Wall boxes       = x,y ; x,y | ...      # solid blocks
+ *   set Wall polylines   = x,y ; x,y ; x,y | ...# fluid on the left
+ *   set Fill boxes       = water: 0,0 ; 0.05715,0.1143 | air: ...
+ *   set Fill polygons    = water: x,y ; x,y ; x,y | ...
+ *   set Fill spheres     = air: 0.03,0.03 ; 0.01
+ *   set Pressure boundaries = water: 0,-0.01 ; 0.1,0 ; 0 ; 0:490, 10:735
+ *   subsection Water     # Model, Density, Speed of sound, Exponent, ...
+ *   subsection Air       # Model, Density, Reference pressure, Cohesion, ...
+ *   subsection Numerics  # Density model, Pressure gradient, Wall condition,
+ *                        # Artificial viscosity alpha, XSPH epsilon, CFL ...
+ *   subsection Output    # Output interval, Checkpoint interval, Restart file
+ * end
+ * @endcode
+ * Inconsistent input (a fill outside the domain, too few wall layers for
+ * the kernel support, an unknown phase) throws std::runtime_error naming
+ * the entry.
  */
 #ifndef SEEPFAIL_COUPLING_SPH_CASE_PARAMETERS_H
 #define SEEPFAIL_COUPLING_SPH_CASE_PARAMETERS_H
