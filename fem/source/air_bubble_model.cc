@@ -162,6 +162,10 @@ namespace seepfail::fem
             double pressure, r, a;
             bubble_state(n, cell, pressure, r, a);
             const double rate = generation_rate(n, cell);
+            // No gas and none coming out of solution: nothing changes for
+            // the rest of this (frozen-state) step.
+            if (n <= 0 && rate <= 0)
+              break;
             const double f    = escape_fraction(r, cell);
             double       step = dt - t;
             if (rate != 0)

@@ -56,7 +56,7 @@ namespace seepfail::fem
     const double D   = g.penetration;
     const double W   = 0.5 * D;
     const double L0  = 2.0 * D + M_PI * W; // P1 4.5
-    const double L_d = g.loosened_depth < 0 ? W : g.loosened_depth;
+    const double L_d = g.loosened_depth_fraction * D;
     const double gamma_w =
       dissolved_air::water_density(bubbles.temperature_C) * 9.80665;
     const double   i_cr0 = (bubbles.specific_gravity - 1.0) / (1.0 + e0);
@@ -123,5 +123,31 @@ namespace seepfail::fem
             {"D-2", true, 0.170, "saturated", true, 114},
             {"D-3", true, 0.170, "unsaturated", true, 18},
             {"D-4", true, 0.140, "supersaturation", false, 0}};
+  }
+
+  double
+  iss_of_do_state(const std::string &do_state)
+  {
+    if (do_state == "supersaturation")
+      return 8.0;
+    if (do_state == "saturated")
+      return 0.0;
+    if (do_state == "unsaturated")
+      return -8.0;
+    throw std::invalid_argument("unknown DO state '" + do_state +
+                                "'; allowed: supersaturation, saturated, "
+                                "unsaturated");
+  }
+
+  HoldingTestResult
+  run_seed_holding_case(const SeedHoldingCase &c,
+                        AirBubbleParameters    bubbles,
+                        const double           duration_s)
+  {
+    SheetPileGround g;
+    g.relative_density  = c.dense ? 0.81 : 0.14;
+    g.critical_head     = c.dense ? 0.194 : 0.142;
+    bubbles.iss_percent = iss_of_do_state(c.do_state);
+    return run_holding_test(g, bubbles, c.head, duration_s);
   }
 } // namespace seepfail::fem

@@ -66,12 +66,15 @@ namespace seepfail::fem
     /** @brief Bubbles per soil grain [-]: sets the bubble size for a given
      *         air content (calibrated to the ~2 mm bubbles of P1 4.1). */
     double bubbles_per_grain = 1.5e-5;
-    /** @brief Gas-transfer rate constant \f$ \kappa \f$ [1/s]. */
-    double transfer_rate = 2e-5;
-    /** @brief Density factor \f$ c_\rho \f$ of the transfer rate [-]. */
-    double density_factor = 4.0;
-    /** @brief Agitation tension \f$ P_a \f$ at i_up = i_cr [Pa]. */
-    double agitation_pressure = 20e3;
+    /** @brief Gas-transfer rate constant \f$ \kappa \f$ [1/s]
+     *         (calibrated on P1 Table 2.1.2, see holding_test.h). */
+    double transfer_rate = 4e-5;
+    /** @brief Density factor \f$ c_\rho \f$ of the transfer rate [-]
+     *         (calibrated). */
+    double density_factor = 0.1;
+    /** @brief Agitation tension \f$ P_a \f$ at i_up = i_cr [Pa]
+     *         (calibrated). */
+    double agitation_pressure = 40e3;
     /** @brief Venting time constant of escaping gas \f$ \tau_e \f$ [s]. */
     double escape_time = 900.0;
     /** @brief Specific gravity of the soil grains G_s [-]. */

@@ -14,8 +14,15 @@
  * the ground it passes (P1 4.3, 5.2) and shortens the effective length,
  * \f$ L = L_0 + s - L_d (1 - e^{-V_{esc}/V_d}) \f$, with s the heave,
  * \f$ V_{esc} \f$ the escaped gas volume (at 1 atm) per unit plan area,
- * \f$ L_d \f$ the depth of the loosened zone (default W) and \f$ V_d \f$ a
+ * \f$ L_d \f$ the depth of the loosened zone and \f$ V_d \f$ a
  * calibrated volume.
+ *
+ * Calibration (stated, not hidden): the transfer rate, density factor and
+ * agitation tension of AirBubbleParameters and L_d, V_d here were fitted by
+ * hand on all eight holding tests of P1 Table 2.1.2 (no case held out), with
+ * the DO states read as I_ss = +8 % (supersaturation), 0 % (saturated) and
+ * -8 % (unsaturated) -- the seed gives 5-10 % for its supersaturated
+ * inflow (P1 3.3) and no number for the others.
  *
  * Failure criterion: the ground fails when FS reaches the value it has at
  * the critical head of the monotonic raising test (same evaluation, no
@@ -47,11 +54,13 @@ namespace seepfail::fem
     double downstream_water_depth = 0.0;
     /** @brief Layers the D x D square is divided into. */
     unsigned int n_layers = 10;
-    /** @brief Depth of the zone loosened by escaping gas, L_d [m];
-     *         negative: W = D/2. */
-    double loosened_depth = -1.0;
-    /** @brief Escaped gas per unit area for 63 % loosening, V_d [m]. */
-    double loosening_volume = 2e-3;
+    /** @brief Depth of the zone loosened by escaping gas over D,
+     *         L_d / D [-] (calibrated; the seed saw deformation widths of
+     *         D/2 to D, P1 6.2). */
+    double loosened_depth_fraction = 0.7;
+    /** @brief Escaped gas per unit area for 63 % loosening, V_d [m]
+     *         (calibrated). */
+    double loosening_volume = 1e-3;
 
     /** @brief Void ratio from the relative density, e_max - D_r (e_max -
      *         e_min) (DESIGN; P1 2.1). */
@@ -116,6 +125,25 @@ namespace seepfail::fem
   /** @brief The eight holding tests of P1 Table 2.1.2. */
   std::vector<SeedHoldingCase>
   seed_holding_cases();
+
+  /**
+   * @brief I_ss [%] this project reads for a DO state of the seed:
+   *        "supersaturation" +8, "saturated" 0, "unsaturated" -8.
+   * @throws std::invalid_argument for another name.
+   */
+  double
+  iss_of_do_state(const std::string &do_state);
+
+  /**
+   * @brief Run one case of Table 2.1.2 with the seed's ground (Toyoura
+   *        sand, D = 50 mm, D_r = 14 % / 81 %, Delta H_cr = 142 / 194 mm,
+   *        P1 Table 2.1.1) and @p bubbles (its I_ss replaced by the case's)
+   *        for @p duration_s (the seed held up to 114 h).
+   */
+  HoldingTestResult
+  run_seed_holding_case(const SeedHoldingCase &c,
+                        AirBubbleParameters    bubbles,
+                        double                 duration_s = 114 * 3600.0);
 } // namespace seepfail::fem
 
 #endif
