@@ -11,19 +11,24 @@ namespace seepfail::sph
   void
   CellGrid<dim>::setup(const Vec<dim> &lower,
                        const Vec<dim> &upper,
-                       const double    cell_size)
+                       const double    support,
+                       const unsigned  cells_per_support)
   {
-    if (!(cell_size > 0))
-      throw std::invalid_argument("cell size must be positive");
-    inv_cell = 1.0 / cell_size;
-    // One ghost layer on each side plus one so that row +- 1 stays inside.
-    origin            = lower - Vec<dim>::Constant(cell_size);
+    if (!(support > 0))
+      throw std::invalid_argument("kernel support must be positive");
+    if (cells_per_support < 1 || cells_per_support > 2)
+      throw std::invalid_argument("cells per support must be 1 or 2");
+    R                      = cells_per_support;
+    const double cell_size = support / R;
+    inv_cell               = 1.0 / cell_size;
+    // R ghost layers on each side so that rows +- R stay inside.
+    origin            = lower - Vec<dim>::Constant(R * cell_size);
     std::size_t total = 1;
     for (int d = 0; d < dim; ++d)
       {
         n[d] = static_cast<std::uint32_t>(
                  std::ceil((upper[d] - lower[d]) * inv_cell)) +
-               3;
+               2 * R + 1;
         total *= n[d];
       }
     if (total > 400000000u)
@@ -132,10 +137,10 @@ namespace seepfail::sph
                   const CellGrid<dim>    &grid,
                   const double            radius)
   {
-    const std::size_t                                 n = particles.size();
-    std::vector<std::vector<std::uint32_t>>           result(n);
-    const double                                      r2 = radius * radius;
-    std::array<std::uint32_t, 2 * (dim == 2 ? 3 : 9)> ranges;
+    const std::size_t                       n = particles.size();
+    std::vector<std::vector<std::uint32_t>> result(n);
+    const double                            r2 = radius * radius;
+    typename CellGrid<dim>::Ranges          ranges;
     for (std::size_t i = 0; i < n; ++i)
       {
         grid.neighbour_ranges(grid.particle_cell(i), ranges);

@@ -72,7 +72,10 @@ namespace seepfail::sph
     // With a variable h the grid allows h to grow by 25 % (the check in
     // step() stops a run that goes beyond).
     h_max = prm.variable_smoothing_length ? 1.25 * h0max : h0max;
-    grid.setup(lower, upper, CubicSplineKernel<dim>::support(h_max));
+    grid.setup(lower,
+               upper,
+               CubicSplineKernel<dim>::support(h_max),
+               prm.cells_per_support);
     // Slots of the pair list: 1.5 times the lattice neighbours in 2 h_max.
     const double reach    = 2.0 * h_max / prm.dp;
     const double expected = dim == 2 ? M_PI * reach * reach
@@ -144,7 +147,7 @@ namespace seepfail::sph
             rho_new[i] = ps.rho[i];
             continue;
           }
-        std::array<std::uint32_t, 2 * (dim == 2 ? 3 : 9)> ranges;
+        typename CellGrid<dim>::Ranges ranges;
         grid.neighbour_ranges(grid.particle_cell(i), ranges);
         const auto     phase_i = ps.phase[i];
         const Vec<dim> xi      = ps.x[i];
@@ -202,9 +205,9 @@ namespace seepfail::sph
             nbr_count[i] = 0;
             continue;
           }
-        std::uint32_t *list  = nbr.data() + i * cap;
-        std::uint32_t  count = 0;
-        std::array<std::uint32_t, 2 * (dim == 2 ? 3 : 9)> ranges;
+        std::uint32_t                 *list  = nbr.data() + i * cap;
+        std::uint32_t                  count = 0;
+        typename CellGrid<dim>::Ranges ranges;
         grid.neighbour_ranges(grid.particle_cell(i), ranges);
         const Vec<dim> xi  = ps.x[i];
         const Vec<dim> vi  = ps.v[i];
@@ -277,7 +280,7 @@ namespace seepfail::sph
       {
         if (ps.kind[i] != ParticleKind::wall)
           continue;
-        std::array<std::uint32_t, 2 * (dim == 2 ? 3 : 9)> ranges;
+        typename CellGrid<dim>::Ranges ranges;
         grid.neighbour_ranges(grid.particle_cell(i), ranges);
         // Dry walls (no fluid in the neighbour cells) keep the background.
         bool wet = false;
@@ -370,7 +373,7 @@ namespace seepfail::sph
             XS[i].setZero();
             continue;
           }
-        std::array<std::uint32_t, 2 * (dim == 2 ? 3 : 9)> ranges;
+        typename CellGrid<dim>::Ranges ranges;
         grid.neighbour_ranges(grid.particle_cell(i), ranges);
         const Vec<dim>     xi          = X[i];
         const Vec<dim>     vi          = V[i];

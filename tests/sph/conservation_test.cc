@@ -206,3 +206,27 @@ TEST(Failure, CollapsingTimeStepStopsTheRun)
   const std::string m = failure_of(s, 5);
   EXPECT_NE(m.find("time step collapsed"), std::string::npos) << m;
 }
+
+// P3 eq. 2.9.1, integrated: h rho^(1/d) stays constant; the run with a
+// variable h stays stable and keeps its mass.
+TEST(VariableSmoothingLength, FollowsTheDensityAndKeepsTheMass)
+{
+  auto c                               = dam_break_2d(0.05715, 0.05715 / 12);
+  c.numerics.variable_smoothing_length = true;
+  Solver<2>  s(solver_parameters<2>(c), c.phases, build_particles<2>(c));
+  const auto d0 = s.diagnostics();
+  s.advance_to(0.1);
+  const auto &ps    = s.particles();
+  double      h_min = 1e9, h_max = 0;
+  for (std::size_t i = 0; i < ps.size(); ++i)
+    if (ps.kind[i] == ParticleKind::fluid)
+      {
+        EXPECT_NEAR(ps.h[i],
+                    ps.h0[i] * std::sqrt(1000.0 / ps.rho[i]),
+                    1e-12 * ps.h0[i]);
+        h_min = std::min(h_min, ps.h[i]);
+        h_max = std::max(h_max, ps.h[i]);
+      }
+  EXPECT_LT(h_min, h_max); // h does vary
+  EXPECT_EQ(s.diagnostics().phase_mass[0], d0.phase_mass[0]);
+}

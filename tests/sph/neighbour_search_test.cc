@@ -13,7 +13,10 @@ namespace
 {
   template <int dim>
   void
-  check_random_cloud(std::size_t n, double radius, unsigned seed)
+  check_random_cloud(std::size_t  n,
+                     double       radius,
+                     unsigned     seed,
+                     unsigned int cells_per_support)
   {
     ParticleSet<dim>                       ps;
     std::mt19937                           rng(seed);
@@ -28,7 +31,7 @@ namespace
     CellGrid<dim> grid;
     Vec<dim>      lo = Vec<dim>::Zero(), hi = Vec<dim>::Ones();
     hi[1] = 0.6;
-    grid.setup(lo, hi, radius);
+    grid.setup(lo, hi, radius, cells_per_support);
     grid.sort(ps);
     // Sorting keeps every particle (ids are a permutation).
     std::vector<bool> seen(n, false);
@@ -49,12 +52,14 @@ namespace
 
 TEST(CellGrid, FindsTheSamePairsAsBruteForce2D)
 {
-  check_random_cloud<2>(3000, 0.04, 1);
+  check_random_cloud<2>(3000, 0.04, 1, 1);
+  check_random_cloud<2>(3000, 0.04, 3, 2);
 }
 
 TEST(CellGrid, FindsTheSamePairsAsBruteForce3D)
 {
-  check_random_cloud<3>(3000, 0.12, 2);
+  check_random_cloud<3>(3000, 0.12, 2, 1);
+  check_random_cloud<3>(3000, 0.12, 4, 2);
 }
 
 TEST(CellGrid, FindsTheSamePairsOnTheDamBreakLattice)
@@ -65,7 +70,7 @@ TEST(CellGrid, FindsTheSamePairsOnTheDamBreakLattice)
   CellGrid<2>  grid;
   Vec<2>       lo(-0.02, -0.02), hi(0.31, 0.2);
   const double radius = 2 * c.h_factor * c.dp;
-  grid.setup(lo, hi, radius);
+  grid.setup(lo, hi, radius, 2);
   grid.sort(ps);
   const auto brute = brute_force_neighbours(ps, radius);
   const auto fast  = grid_neighbours(ps, grid, radius);

@@ -32,12 +32,21 @@ namespace seepfail::sph
     CellGrid() = default;
 
     /**
-     * @brief Cover [@p lower, @p upper] with cells of edge >= @p cell_size.
-     * One extra ghost layer of cells on each side keeps the neighbourhood
+     * @brief Cover [@p lower, @p upper] with cells of edge @p support /
+     * @p cells_per_support (1 or 2): a neighbourhood is the
+     * (2R+1)^dim block of cells around a particle's cell, R =
+     * cells_per_support.  Ghost layers of cells on each side keep the
      * loops free of bound checks.
      */
     void
-    setup(const Vec<dim> &lower, const Vec<dim> &upper, double cell_size);
+    setup(const Vec<dim> &lower,
+          const Vec<dim> &upper,
+          double          support,
+          unsigned int    cells_per_support = 1);
+
+    /** @brief Index ranges of one neighbourhood: pairs [first, last) of the
+     *         rows of cells, unused pairs empty. */
+    using Ranges = std::array<std::uint32_t, 2 * (dim == 2 ? 5 : 25)>;
 
     /** @brief Cell index of position @p x (clamped into the grid). */
     std::uint32_t
@@ -48,7 +57,9 @@ namespace seepfail::sph
       for (int d = 0; d < dim; ++d)
         {
           long k = static_cast<long>((x[d] - origin[d]) * inv_cell);
-          k      = k < 1 ? 1 : (k > long(n[d]) - 2 ? long(n[d]) - 2 : k);
+          k      = k < long(R)
+                     ? long(R)
+                     : (k > long(n[d]) - long(R) - 1 ? long(n[d]) - long(R) - 1 : k);
           c += static_cast<std::uint32_t>(k) * stride;
           stride *= n[d];
         }
@@ -67,25 +78,28 @@ namespace seepfail::sph
      *        rows of cells around cell @p c (valid after sort()).
      */
     void
-    neighbour_ranges(const std::uint32_t                                c,
-                     std::array<std::uint32_t, 2 * (dim == 2 ? 3 : 9)> &r) const
+    neighbour_ranges(const std::uint32_t c, Ranges &r) const
     {
-      int k = 0;
+      const long w = long(R);
+      int        k = 0;
       if constexpr (dim == 2)
-        for (int dy = -1; dy <= 1; ++dy)
+        for (long dy = -w; dy <= w; ++dy)
           {
-            const std::uint32_t row = c + dy * n[0];
-            r[k++]                  = start[row - 1];
-            r[k++]                  = start[row + 2];
+            const long row = long(c) + dy * long(n[0]);
+            r[k++]         = start[row - w];
+            r[k++]         = start[row + w + 1];
           }
       else
-        for (int dz = -1; dz <= 1; ++dz)
-          for (int dy = -1; dy <= 1; ++dy)
+        for (long dz = -w; dz <= w; ++dz)
+          for (long dy = -w; dy <= w; ++dy)
             {
-              const std::uint32_t row = c + dy * n[0] + dz * n[0] * n[1];
-              r[k++]                  = start[row - 1];
-              r[k++]                  = start[row + 2];
+              const long row =
+                long(c) + dy * long(n[0]) + dz * long(n[0]) * long(n[1]);
+              r[k++] = start[row - w];
+              r[k++] = start[row + w + 1];
             }
+      for (; k < int(r.size()); ++k)
+        r[k] = 0;
     }
 
     /** @brief Cell of particle @p i as of the last sort(). */
@@ -116,6 +130,7 @@ namespace seepfail::sph
   private:
     Vec<dim>                       origin   = Vec<dim>::Zero();
     double                         inv_cell = 1.0;
+    unsigned int                   R        = 1; ///< cells per kernel support
     std::array<std::uint32_t, dim> n{};
     std::vector<std::uint32_t>     start; ///< first particle of each cell (+1)
     std::vector<std::uint32_t>     cell;  ///< cell of each particle

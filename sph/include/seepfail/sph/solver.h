@@ -95,6 +95,9 @@ namespace seepfail::sph
     double max_time_step       = 1.0;   ///< [s]
     double min_time_step       = 1e-12; ///< smaller stops the run [s]
     bool   clamp_wall_pressure = true;  ///< wall p >= background
+    /** Neighbour cells per kernel support (1: cells of 2h, 27 in 3D; 2:
+     *  cells of h, 125 in 3D, fewer candidate pairs). */
+    unsigned int                       cells_per_support = 2;
     std::vector<PressureBoundary<dim>> pressure_boundaries;
   };
 
