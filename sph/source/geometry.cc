@@ -243,6 +243,38 @@ namespace seepfail::sph
                 }
           }
 
+    // Corners of polylines that turn towards the fluid leave a wedge
+    // without layers on the wall side: fill it (normal towards the vertex).
+    if constexpr (dim == 2)
+      for (const auto &line : c.wall_polylines)
+        for (std::size_t s = 1; s + 1 < line.size(); ++s)
+          {
+            const Vec<dim> p0 = to_vec<dim>(line[s - 1]),
+                           v  = to_vec<dim>(line[s]),
+                           p2 = to_vec<dim>(line[s + 1]);
+            if ((v - p0).norm() <= 0 || (p2 - v).norm() <= 0)
+              continue;
+            const Vec<dim> t1 = (v - p0).normalized(),
+                           t2 = (p2 - v).normalized();
+            if (t1[0] * t2[1] - t1[1] * t2[0] <= 1e-12)
+              continue; // right turn: the layers overlap, no gap
+            const Vec<dim> n1(-t1[1], t1[0]), n2(-t2[1], t2[0]);
+            for (int a = 0; a < layers; ++a)
+              for (int b = 0; b < layers; ++b)
+                {
+                  const Vec<dim> x =
+                    v - (a + 0.5) * dp * n1 - (b + 0.5) * dp * n2;
+                  ps.add(x,
+                         ParticleKind::wall,
+                         no_phase,
+                         rho_wall * vol,
+                         rho_wall,
+                         h);
+                  ps.normal.back() = (v - x).normalized();
+                  ps.depth.back()  = (v - x).norm();
+                }
+          }
+
     // Hydrostatic initial density: weight of the column above (gravity along
     // the last axis), each phase through its own equation of state.
     const double g  = std::abs(c.gravity[dim - 1]);

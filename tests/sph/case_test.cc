@@ -205,3 +205,32 @@ TEST(PressureBoundary, HydrostaticHeadHoldsTheColumnAndAHigherHeadLiftsIt)
   EXPECT_LT(std::abs(rest), 0.005);
   EXPECT_GT(lifted, 0.25 * 0.5 * 9.81 * 0.01);
 }
+
+// Walls from a polyline (fluid on the left of the direction of travel): a
+// U-shaped tank holds water at rest like the box walls do.
+TEST(Geometry, PolylineTankHoldsWaterAtRest)
+{
+  const double    L = 0.06, H = 0.06;
+  CaseDescription c;
+  c.dp             = 0.002;
+  c.phases         = {water(15.0)};
+  c.domain         = Box{{0, 0, 0}, {L, 1.5 * H, 0}};
+  c.wall_polylines = {{{0, 1.5 * H, 0}, {0, 0, 0}, {L, 0, 0}, {L, 1.5 * H, 0}}};
+  FillRegion f;
+  f.box   = Box{{0, 0, 0}, {L, H, 0}};
+  c.fills = {f};
+  ASSERT_EQ(message_of(c), "");
+  const auto ps = build_particles<2>(c);
+  for (std::size_t i = 0; i < ps.size(); ++i)
+    if (ps.kind[i] == ParticleKind::wall && ps.x[i][1] < 0 && ps.x[i][0] > 0 &&
+        ps.x[i][0] < L)
+      {
+        EXPECT_NEAR(ps.normal[i][1], 1.0, 1e-12); // floor normal points up
+      }
+  Solver<2> s(solver_parameters<2>(c), c.phases, ps);
+  s.advance_to(0.2);
+  const auto d = s.diagnostics();
+  std::cout << "polyline tank: max speed after 0.2 s " << d.max_speed
+            << " m/s\n";
+  EXPECT_LT(d.max_speed, 0.05 * std::sqrt(9.81 * H));
+}
