@@ -15,3 +15,7 @@ seepfail_add_test(test_sph_dam_break LABEL validation
   SOURCES dam_break_test.cc LIBRARIES seepfail_sph)
 seepfail_add_test(test_sph_bubble LABEL validation
   SOURCES bubble_test.cc LIBRARIES seepfail_sph)
+seepfail_add_test(test_sph_soil_model LABEL unit
+  SOURCES soil_model_test.cc LIBRARIES seepfail_sph)
+seepfail_add_test(test_sph_drag LABEL unit
+  SOURCES drag_test.cc LIBRARIES seepfail_sph)
