@@ -53,7 +53,7 @@ def column(rows, j):
 
 def pretty(name):
     """'head_m' -> 'head [m]'."""
-    units = {"_m": " [m]", "_s": " [s]", "_h": " [h]", "_mm": " [mm]",
+    units = {"_m3_per_m": " [m³/m]", "_m": " [m]", "_s": " [s]", "_h": " [h]", "_mm": " [mm]",
              "_Pa": " [Pa]", "_kPa": " [kPa]", "_m3_per_s": " [m³/s]",
              "_m2_per_s": " [m²/s]", "_m_per_s": " [m/s]", "_kg": " [kg]"}
     for suffix, unit in sorted(units.items(), key=lambda kv: -len(kv[0])):

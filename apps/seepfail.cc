@@ -5,10 +5,12 @@
  * Exit codes: 0 success; 1 the analysis failed while running; 2 bad input
  * (usage, case file) -- in that case nothing was computed or written.
  */
+#include <seepfail/common/csv.h>
 #include <seepfail/common/progress.h>
 #include <seepfail/common/run_directory.h>
 #include <seepfail/common/version.h>
 #include <seepfail/coupling/case_file.h>
+#include <seepfail/fem/holding_test.h>
 
 #include <deal.II/base/mpi.h>
 #include <deal.II/base/revision.h>
@@ -116,8 +118,15 @@ namespace
   void
   draw_figures(RunDirectory &run)
   {
-    const std::string command = "python3 '" + report_script().string() + "' '" +
-                                run.path().string() + "' 2>&1";
+    // Debian's python3 carries python3-matplotlib; another python3 earlier
+    // on PATH (a pyenv, a venv) may not.  SEEPFAIL_PYTHON overrides.
+    const char       *env_python = std::getenv("SEEPFAIL_PYTHON");
+    const std::string python     = env_python != nullptr ? env_python
+                                   : std::filesystem::exists("/usr/bin/python3")
+                                     ? "/usr/bin/python3"
+                                     : "python3";
+    const std::string command    = python + " '" + report_script().string() +
+                                "' '" + run.path().string() + "' 2>&1";
     FILE *pipe = ::popen(command.c_str(), "r");
     if (pipe == nullptr)
       {
@@ -140,6 +149,112 @@ namespace
     while (std::getline(names, line))
       if (line.size() > 4 && line.substr(line.size() - 4) == ".png")
         run.add_file(line, "figure");
+  }
+
+  /**
+   * The seed's eight holding tests (P1 Table 2.1.2) with the slow
+   * air-bubble model, in the seed's own 1D evaluation; a table on standard
+   * output and, per case, the history of air volume, void ratio, i_cr, i
+   * and FS (as P1 Fig. 6.1.1) as CSV in @p output.
+   */
+  int
+  command_holding_tests(const std::string &output, bool figures)
+  {
+    if (!is_root(MPI_COMM_WORLD))
+      return 0;
+    RunDirectory run(output, "(built-in: P1 Table 2.1.2)", version_string);
+    try
+      {
+        std::printf("%-5s %-6s %8s  %-16s %6s  %-18s %-18s %8s\n",
+                    "case",
+                    "ground",
+                    "dH/dHcr",
+                    "DO (I_ss)",
+                    "FS_0",
+                    "predicted",
+                    "seed (P1 T2.1.2)",
+                    "re-raise");
+        int n_right = 0, n_cases = 0;
+        for (const auto &c : fem::seed_holding_cases())
+          {
+            const auto r =
+              fem::run_seed_holding_case(c, fem::AirBubbleParameters{});
+            const double dh_cr = c.dense ? 0.194 : 0.142;
+            char         pred[32], seen[32], state[32];
+            std::snprintf(pred,
+                          sizeof pred,
+                          r.failed ? "fails at %.1f h" : "no failure",
+                          r.failure_time_h);
+            std::snprintf(seen,
+                          sizeof seen,
+                          c.failed ? "fails at %.0f h" : "no failure",
+                          c.failure_h);
+            std::snprintf(state,
+                          sizeof state,
+                          "%s (%+.0f%%)",
+                          c.do_state.substr(0, 5).c_str(),
+                          fem::iss_of_do_state(c.do_state));
+            std::printf("%-5s %-6s %8.2f  %-16s %6.3f  %-18s %-18s %8s\n",
+                        c.name.c_str(),
+                        c.dense ? "dense" : "loose",
+                        c.head / dh_cr,
+                        state,
+                        r.history.front().safety_factor,
+                        pred,
+                        seen,
+                        r.failed ? "-"
+                                 : (std::to_string(
+                                      int(std::lround(100 * r.reraise_ratio))) +
+                                    " %")
+                                     .c_str());
+            n_right += r.failed == c.failed;
+            ++n_cases;
+            CsvTable csv(run.file("holding_" + c.name + ".csv"),
+                         {"time_h",
+                          "air_volume_m3_per_m",
+                          "void_ratio",
+                          "i_cr",
+                          "i",
+                          "safety_factor",
+                          "seepage_length_m",
+                          "heave_m"},
+                         {"holding test " + c.name + " (P1 Table 2.1.2), " +
+                          "FS_cr = " + std::to_string(r.fs_critical)});
+            for (const auto &h : r.history)
+              csv.add_row({h.time_h,
+                           h.air_volume,
+                           h.void_ratio,
+                           h.i_cr,
+                           h.i,
+                           h.safety_factor,
+                           h.seepage_length,
+                           h.heave});
+            csv.flush();
+            run.add_file("holding_" + c.name + ".csv",
+                         "air, e, i_cr, i, FS over time");
+            run.set_result(c.name,
+                           {{"failed", r.failed},
+                            {"failure_time_h", r.failure_time_h},
+                            {"seed_failed", c.failed},
+                            {"seed_failure_time_h", c.failure_h},
+                            {"reraise_ratio", r.reraise_ratio}});
+          }
+        std::printf("classification right in %d of %d cases; results in %s/\n",
+                    n_right,
+                    n_cases,
+                    output.c_str());
+        run.set_result("classification_right", n_right);
+        if (figures)
+          draw_figures(run);
+        run.finish();
+        return 0;
+      }
+    catch (const std::exception &e)
+      {
+        run.fail(e.what());
+        report_error(MPI_COMM_WORLD, e.what());
+        return exit_failed;
+      }
   }
 
   int
@@ -230,6 +345,14 @@ main(int argc, char **argv)
                 no_figures,
                 "do not draw the PNG figures (apps/plot_report.py)");
 
+  auto *holding = app.add_subcommand(
+    "holding-tests",
+    "the seed's eight holding tests (P1 Table 2.1.2) with the air-bubble "
+    "model: predicted and observed failure, and the re-raising head");
+  std::string holding_output = "results/holding_tests";
+  holding->add_option("-o,--output", holding_output, "output folder");
+  holding->add_flag("--no-figures", no_figures, "do not draw PNG figures");
+
   auto *check =
     app.add_subcommand("check", "validate a case file without running it");
   check->add_option("case", case_file, "case file (.prm or .json)")->required();
@@ -258,6 +381,8 @@ main(int argc, char **argv)
     return command_run(case_file, output, !no_figures);
   if (*check)
     return command_check(case_file);
+  if (*holding)
+    return command_holding_tests(holding_output, !no_figures);
   if (*params)
     return command_params(format);
   if (is_root(MPI_COMM_WORLD))

@@ -156,8 +156,8 @@ namespace seepfail::coupling
 
     std::map<dealii::types::global_dof_index, dealii::Point<dim>> nodes;
     dealii::DoFTools::map_dofs_to_support_points(mapping, dofs, nodes);
-    const auto owned = dofs.locally_owned_dofs();
-    std::array<std::uint32_t, 2 * (dim == 2 ? 3 : 9)> ranges{};
+    const auto                          owned = dofs.locally_owned_dofs();
+    typename sph::CellGrid<dim>::Ranges ranges{};
     for (const auto &[dof, node] : nodes)
       {
         if (!owned.is_element(dof))
