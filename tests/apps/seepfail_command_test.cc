@@ -136,3 +136,22 @@ TEST(SeepfailCommand, UnknownSubcommandIsBadInput)
   const auto r = seepfail("frobnicate");
   EXPECT_EQ(r.exit_code, 2);
 }
+
+TEST(SeepfailCommand, HoldingTestsPrintTheSeedTableAndWriteCsv)
+{
+  // P1 Table 2.1.2 with the air-bubble model (calibration guarded in
+  // tests/fem/air_bubble_model_test.cc): a table, a CSV per case and a
+  // finished summary.
+  const fs::path out = fs::temp_directory_path() /
+                       ("seepfail_cmd_holding_" + std::to_string(::getpid()));
+  const auto r = seepfail("holding-tests --no-figures -o " + out.string());
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_TRUE(contains(r.output, "classification right in 7 of 8")) << r.output;
+  EXPECT_TRUE(contains(r.output, "D-3")) << r.output;
+  EXPECT_TRUE(fs::exists(out / "holding_L-2.csv"));
+  std::ifstream in(out / "summary.json");
+  std::string   text((std::istreambuf_iterator<char>(in)),
+                   std::istreambuf_iterator<char>());
+  EXPECT_TRUE(contains(text, "\"status\": \"finished\"")) << text;
+  fs::remove_all(out);
+}
