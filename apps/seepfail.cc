@@ -10,7 +10,9 @@
 #include <seepfail/common/run_directory.h>
 #include <seepfail/common/version.h>
 #include <seepfail/coupling/case_file.h>
+#include <seepfail/fem/benchmark.h>
 #include <seepfail/fem/holding_test.h>
+#include <seepfail/sph/benchmark.h>
 
 #include <deal.II/base/mpi.h>
 #include <deal.II/base/revision.h>
@@ -257,6 +259,29 @@ namespace
       }
   }
 
+  /** `seepfail bench fem|sph`: the speed benchmarks (not tests). */
+  int
+  command_bench(const std::string                        &what,
+                const unsigned int                        fem_levels,
+                const seepfail::sph::SphBenchmarkOptions &sph_options)
+  {
+    try
+      {
+        if (what == "fem")
+          seepfail::fem::run_fem_benchmark(fem_levels,
+                                           std::cout,
+                                           MPI_COMM_WORLD);
+        else if (is_root(MPI_COMM_WORLD))
+          seepfail::sph::run_sph_benchmark(sph_options, std::cout);
+        return 0;
+      }
+    catch (const std::exception &e)
+      {
+        report_error(MPI_COMM_WORLD, coupling::message_of(e));
+        return exit_failed;
+      }
+  }
+
   int
   command_run(const std::string &file, std::string output, bool figures)
   {
@@ -353,6 +378,32 @@ main(int argc, char **argv)
   holding->add_option("-o,--output", holding_output, "output folder");
   holding->add_flag("--no-figures", no_figures, "do not draw PNG figures");
 
+  auto *bench = app.add_subcommand(
+    "bench",
+    "speed benchmarks: 'fem' (sheet-pile tank over refinement "
+    "levels, against one Poisson solve) or 'sph' (2D and 3D dam "
+    "breaks: particle-steps/s, pairs/s, time split, bytes/particle)");
+  std::string                        bench_what;
+  unsigned int                       fem_levels = 3;
+  seepfail::sph::SphBenchmarkOptions sph_options;
+  bench->add_option("what", bench_what, "fem or sph")
+    ->required()
+    ->check(CLI::IsMember({"fem", "sph"}));
+  bench->add_option("--levels",
+                    fem_levels,
+                    "fem: refinement levels above the base mesh (default 3)");
+  bench->add_option("--threads",
+                    sph_options.threads,
+                    "sph: OpenMP threads (default 2)");
+  bench->add_option("--particles-2d",
+                    sph_options.particles_2d,
+                    "sph: water particles of the 2D dam break (default 1e5)");
+  bench->add_option("--steps-2d",
+                    sph_options.steps_2d,
+                    "sph: timed steps of the 2D dam break (default 200)");
+  bool only_2d = false;
+  bench->add_flag("--only-2d", only_2d, "sph: skip the 3D case");
+
   auto *check =
     app.add_subcommand("check", "validate a case file without running it");
   check->add_option("case", case_file, "case file (.prm or .json)")->required();
@@ -383,6 +434,11 @@ main(int argc, char **argv)
     return command_check(case_file);
   if (*holding)
     return command_holding_tests(holding_output, !no_figures);
+  if (*bench)
+    {
+      sph_options.run_3d = !only_2d;
+      return command_bench(bench_what, fem_levels, sph_options);
+    }
   if (*params)
     return command_params(format);
   if (is_root(MPI_COMM_WORLD))
