@@ -50,7 +50,7 @@ namespace seepfail::coupling
    *        std::runtime_error naming the entry on inconsistent input.
    */
   sph::CaseDescription
-  parse_sph_parameters(dealii::ParameterHandler     &prm,
+  parse_sph_parameters(dealii::ParameterHandler    &prm,
                        const std::filesystem::path &case_directory);
 } // namespace seepfail::coupling
 
