@@ -821,8 +821,10 @@ namespace seepfail::fem
           {
             // steady when the largest pseudo-step no longer moves psi
             const bool at_max = dt >= tp.max_step * (1 - 1e-12);
-            quiet_steps =
-              at_max && s.step_change < tp.steady_tol ? quiet_steps + 1 : 0;
+            // (never below what the Picard tolerance can resolve)
+            const double tol =
+              std::max(tp.steady_tol, 2 * parameters.solver.tolerance);
+            quiet_steps = at_max && s.step_change < tol ? quiet_steps + 1 : 0;
             if (quiet_steps >= 1 && n_steps >= 2)
               break;
             if (n_steps > 100000)

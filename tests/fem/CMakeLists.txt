@@ -6,3 +6,9 @@ seepfail_add_test(fem_validation_tests LABEL validation
 seepfail_add_test(fem_unit_tests LABEL unit
   SOURCES fem_test_main.cc test_hydraulic_models.cc test_parameters.cc test_smoke.cc
   LIBRARIES seepfail_fem)
+seepfail_add_test(fem_case_tests LABEL validation
+  SOURCES fem_test_main.cc test_cases.cc
+  LIBRARIES seepfail_fem)
+seepfail_add_test(fem_mpi_tests LABEL mpi
+  SOURCES test_parallel.cc
+  LIBRARIES seepfail_fem seepfail_dealii)

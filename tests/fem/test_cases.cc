@@ -1,0 +1,76 @@
+// The shipped FEM case files validate, and the sheet-pile tank (Gmsh mesh
+// with a slit made by the Crack plugin) gives a head jump across the pile
+// and a Terzaghi prism safety factor of the right size.
+#include "fem_test_utils.h"
+
+#include <seepfail/fem/richards_problem.h>
+#include <seepfail/fem/seepage_output.h>
+
+#include <deal.II/base/parameter_handler.h>
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+using namespace seepfail::fem;
+
+namespace
+{
+  SeepageParameters
+  read_case(const std::filesystem::path &file)
+  {
+    dealii::ParameterHandler prm;
+    SeepageParameters::declare_parameters(prm);
+    prm.declare_entry("Analysis", "fem", dealii::Patterns::Anything());
+    prm.parse_input(file.string(), "", true);
+    SeepageParameters p;
+    p.parse_parameters(prm, file.parent_path());
+    return p;
+  }
+
+  const std::filesystem::path cases =
+    std::filesystem::path(SEEPFAIL_SOURCE_DIR) / "apps" / "cases";
+} // namespace
+
+TEST(CaseFiles, EveryFemCaseValidates)
+{
+  unsigned int n = 0;
+  for (const auto &e : std::filesystem::directory_iterator(cases))
+    {
+      const std::string name = e.path().filename().string();
+      if (name.rfind("fem_", 0) != 0 && name.rfind("sheet_pile_", 0) != 0)
+        continue;
+      SCOPED_TRACE(name);
+      EXPECT_NO_THROW(read_case(e.path()).validate());
+      ++n;
+    }
+  EXPECT_GE(n, 4u);
+}
+
+TEST(SheetPileTank, SlitSeparatesHeadsAndPrismSafetyFactorIsPlausible)
+{
+  const auto p = read_case(cases / "sheet_pile_tank.prm");
+  p.validate();
+  RichardsProblem<2> problem(p, MPI_COMM_SELF);
+  problem.setup();
+  problem.run([] {});
+  double               up, down;
+  dealii::Tensor<1, 2> g;
+  ASSERT_TRUE(problem.evaluate(dealii::Point<2>(-0.002, -0.02), up, g));
+  ASSERT_TRUE(problem.evaluate(dealii::Point<2>(0.002, -0.02), down, g));
+  // dH = 0.1 m: the pile carries a good part of the head loss
+  EXPECT_GT(up - down, 0.03);
+  seepfail::RunDirectory run(test_support::scratch("tank"), "t", "t", false);
+  SeepageOutput<2>       out(problem, run);
+  const PrismResult      prism = out.terzaghi_prism();
+  // loose sand: i_cr = 1.65 / (1 + 0.918) = 0.860 (seed P1 eq. 2.5.1)
+  EXPECT_NEAR(prism.critical_gradient, 1.65 / 1.9182, 1e-3);
+  const double dH_cr = 0.1 * prism.safety_factor;
+  std::cout << "Sheet-pile tank: h_a/dH = " << prism.mean_excess_head / 0.1
+            << ", Terzaghi FS at dH = 0.1 m: " << prism.safety_factor
+            << " -> dH_cr = " << dH_cr << " m (with side friction "
+            << 0.1 * prism.safety_factor_friction
+            << " m; seed P1 Table 2.1.1: 0.142 m)\n";
+  EXPECT_GT(dH_cr, 0.05);
+  EXPECT_LT(dH_cr, 0.3);
+}
