@@ -242,7 +242,10 @@ namespace seepfail::coupling
                       "'water: lower ; upper ; z_ref ; t0:p0, t1:p1, ...' "
                       "with the pressure p(t) [Pa] at height z_ref [m], "
                       "linear in time, plus the hydrostatic rho0 g (z_ref - "
-                      "z) below it.");
+                      "z) below it.  The box lies against one face of the "
+                      "domain; water enters through that face (the layer "
+                      "moves with the inflow and refills itself) unless the "
+                      "item ends with '; closed'.");
 
     prm.enter_subsection("Water");
     declare_phase(prm, "tait water", "1000", "7", "1.0e-3");
@@ -426,13 +429,15 @@ namespace seepfail::coupling
       {
         const auto [phase, rest] = tagged("Pressure boundaries", item);
         const auto c             = split(rest, ';');
-        if (c.size() != 4)
+        if (c.size() != 4 && !(c.size() == 5 && c[4] == "closed"))
           bad("Pressure boundaries",
               item,
-              "expected 'phase: lower ; upper ; z_ref ; t0:p0, t1:p1, ...'");
+              "expected 'phase: lower ; upper ; z_ref ; t0:p0, t1:p1, ...' "
+              "and optionally '; closed'");
         sph::PressureBoundaryDescription b;
-        b.phase = phase;
-        b.box   = box("Pressure boundaries", c[0] + ";" + c[1], d.dim);
+        b.phase  = phase;
+        b.inflow = c.size() == 4;
+        b.box    = box("Pressure boundaries", c[0] + ";" + c[1], d.dim);
         b.reference_level = number("Pressure boundaries", c[2]);
         b.times.clear();
         b.pressures.clear();

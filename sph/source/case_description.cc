@@ -215,7 +215,8 @@ namespace seepfail::sph
         if (initial.phase_mass[k] > 0)
           worst =
             std::max(worst,
-                     std::abs(final.phase_mass[k] / initial.phase_mass[k] -
+                     std::abs((final.phase_mass[k] - final.inflow_mass[k]) /
+                                initial.phase_mass[k] -
                               1.0));
       const double wall =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start)
@@ -223,6 +224,10 @@ namespace seepfail::sph
       run.set_result("sph_end_time_s", solver.time());
       run.set_result("sph_steps", solver.n_steps());
       run.set_result("sph_mass_relative_error", worst);
+      double inflow = 0;
+      for (const double m : final.inflow_mass)
+        inflow += m;
+      run.set_result("sph_inflow_mass_kg", inflow);
       run.set_result("sph_max_speed_m_per_s", final.max_speed);
       run.set_result("sph_max_density_error", final.max_density_error);
       run.set_result("sph_particle_steps_per_s",

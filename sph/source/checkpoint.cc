@@ -9,7 +9,7 @@ namespace seepfail::sph
 {
   namespace
   {
-    constexpr char magic[16] = "SEEPFAIL-SPH-C1";
+    constexpr char magic[16] = "SEEPFAIL-SPH-C2";
 
     template <typename T>
     void
@@ -41,6 +41,10 @@ namespace seepfail::sph
       put(out, t);
       put(out, dt);
       put(out, std::uint64_t(steps));
+      put(out, next_id);
+      put(out, std::uint64_t(inflow_mass.size()));
+      for (const double m : inflow_mass)
+        put(out, m);
       particles.for_each_array([&](auto &array) {
         using T = typename std::decay_t<decltype(array)>::value_type;
         put(out, std::uint64_t(array.size()));
@@ -67,7 +71,8 @@ namespace seepfail::sph
     std::uint64_t n, s;
     get(in, d, file);
     get(in, n, file);
-    if (d != dim || n != ps.size())
+    // Open boundaries change the particle count; otherwise it must match.
+    if (d != dim || (n != ps.size() && prm.pressure_boundaries.empty()))
       throw std::runtime_error(
         "checkpoint '" + file.string() + "' holds " + std::to_string(n) +
         " particles in " + std::to_string(d) + "D, the case has " +
@@ -76,6 +81,14 @@ namespace seepfail::sph
     get(in, dt, file);
     get(in, s, file);
     steps = s;
+    get(in, next_id, file);
+    std::uint64_t n_phases;
+    get(in, n_phases, file);
+    if (n_phases != inflow_mass.size())
+      throw std::runtime_error("checkpoint '" + file.string() +
+                               "' has another phase table");
+    for (auto &m : inflow_mass)
+      get(in, m, file);
     ps.for_each_array([&](auto &array) {
       using T = typename std::decay_t<decltype(array)>::value_type;
       std::uint64_t size;

@@ -380,8 +380,22 @@ namespace seepfail::sph
         pbnd.times           = b.times;
         pbnd.pressures       = b.pressures;
         pbnd.reference_level = b.reference_level;
-        pbnd.density =
-          c.phases[phase_index(c, b.phase, "Pressure boundaries")].rho0;
+        pbnd.phase           = phase_index(c, b.phase, "Pressure boundaries");
+        pbnd.density         = c.phases[pbnd.phase].rho0;
+        // The inflow face: the face of the box that lies on the domain.
+        if (b.inflow)
+          for (int d = 0; d < dim; ++d)
+            {
+              const double e = 1e-9 * (1 + std::abs(c.domain.upper[d]));
+              if (b.box.upper[d] <= c.domain.lower[d] + e)
+                pbnd.inflow_normal[d] = 1;
+              else if (b.box.lower[d] >= c.domain.upper[d] - e)
+                pbnd.inflow_normal[d] = -1;
+            }
+        if (pbnd.inflow_normal.squaredNorm() > 1.5)
+          throw std::runtime_error(
+            "SPH entry 'Pressure boundaries': an inflow box must touch the "
+            "domain on one face only");
         p.pressure_boundaries.push_back(pbnd);
       }
     return p;

@@ -67,6 +67,9 @@ namespace seepfail::sph
             ps.phase[i] >= phase_table.size())
           throw std::invalid_argument("SPH: particle with unknown phase");
       }
+    for (const auto id : ps.id)
+      next_id = std::max(next_id, id + 1);
+    inflow_mass.assign(phase_table.size(), 0.0);
     if (h0max <= 0)
       h0max = prm.h_factor * prm.dp;
     // With a variable h the grid allows h to grow by 25 % (the check in
@@ -102,6 +105,97 @@ namespace seepfail::sph
   Solver<dim>::sort_particles()
   {
     grid.sort(ps);
+  }
+
+  template <int dim>
+  const Vec<dim> *
+  Solver<dim>::inflow_normal_of(const std::size_t i) const
+  {
+    // The inflow layer a particle belongs to: inside its box, or beyond the
+    // inner face by less than a layer (it is about to enter).
+    for (const auto &b : prm.pressure_boundaries)
+      {
+        if (b.inflow_normal.squaredNorm() == 0)
+          continue;
+        bool inside = true;
+        for (int d = 0; d < dim; ++d)
+          {
+            double       lo = b.lower[d], hi = b.upper[d];
+            const double extent = hi - lo;
+            if (b.inflow_normal[d] > 0)
+              hi += extent;
+            else if (b.inflow_normal[d] < 0)
+              lo -= extent;
+            inside = inside && ps.x[i][d] >= lo && ps.x[i][d] <= hi;
+          }
+        if (inside)
+          return &b.inflow_normal;
+      }
+    return nullptr;
+  }
+
+  template <int dim>
+  void
+  Solver<dim>::open_boundaries()
+  {
+    // Serial: crossings are rare and the order of new particles must not
+    // depend on threads.
+    const std::size_t n = ps.size();
+    for (std::size_t i = 0; i < n; ++i)
+      {
+        if (ps.kind[i] == ParticleKind::wall)
+          continue;
+        const bool fluid = ps.kind[i] == ParticleKind::fluid;
+        for (const auto &b : prm.pressure_boundaries)
+          {
+            int axis = -1;
+            for (int d = 0; d < dim; ++d)
+              if (b.inflow_normal[d] != 0)
+                axis = d;
+            if (axis < 0)
+              continue;
+            bool lateral = true;
+            for (int d = 0; d < dim; ++d)
+              if (d != axis)
+                lateral = lateral && ps.x[i][d] >= b.lower[d] &&
+                          ps.x[i][d] <= b.upper[d];
+            const double sgn       = b.inflow_normal[axis];
+            const double face      = sgn > 0 ? b.upper[axis] : b.lower[axis];
+            const double thickness = b.upper[axis] - b.lower[axis];
+            const double beyond    = sgn * (ps.x[i][axis] - face);
+            if (!lateral)
+              continue;
+            if (fluid)
+              {
+                // Fluid pushed back into the layer joins it (outflow).
+                if (beyond < 0 && beyond >= -thickness)
+                  {
+                    ps.kind[i] = ParticleKind::pressure;
+                    ps.v[i].setZero();
+                    inflow_mass[ps.phase[i]] -= ps.m[i];
+                    break;
+                  }
+                continue;
+              }
+            if (beyond <= 0 || beyond > thickness)
+              continue;
+            // Enter the domain as fluid; a new layer particle behind it.
+            Vec<dim> behind = ps.x[i];
+            behind[axis] -= sgn * thickness;
+            const double   mass = ps.m[i], density = ps.rho[i], h = ps.h0[i];
+            const Vec<dim> velocity = ps.v[i];
+            ps.kind[i]              = ParticleKind::fluid;
+            ps.phase[i]             = b.phase;
+            ps.rho[i] =
+              phase_table[b.phase].density(ps.p[i], prm.background_pressure);
+            ps.a[i].setZero();
+            inflow_mass[b.phase] += mass;
+            ps.add(behind, ParticleKind::pressure, b.phase, mass, density, h);
+            ps.v.back()  = velocity;
+            ps.id.back() = next_id++;
+            break;
+          }
+      }
   }
 
   template <int dim>
@@ -235,7 +329,7 @@ namespace seepfail::sph
               else
                 F = dw_const * K::shape_derivative(r * inv_h_const) / r;
               const Vec<dim> vij =
-                ps.kind[j] == ParticleKind::fluid ? Vec<dim>(vi - ps.v[j]) : vi;
+                ps.kind[j] != ParticleKind::wall ? Vec<dim>(vi - ps.v[j]) : vi;
               sum += ps.m[j] / ps.rho[j] * F * vij.dot(rij);
             }
         ps.drho[i]   = ps.rho[i] * sum;
@@ -278,8 +372,12 @@ namespace seepfail::sph
 #pragma omp parallel for schedule(dynamic, 256) if (n > parallel_threshold)
     for (std::size_t i = 0; i < n; ++i)
       {
-        if (ps.kind[i] != ParticleKind::wall)
+        if (ps.kind[i] == ParticleKind::fluid)
           continue;
+        const bool      is_wall = ps.kind[i] == ParticleKind::wall;
+        const Vec<dim> *n_in    = is_wall ? nullptr : inflow_normal_of(i);
+        if (!is_wall && n_in == nullptr)
+          continue; // closed pressure layer: fixed, pressure prescribed
         typename CellGrid<dim>::Ranges ranges;
         grid.neighbour_ranges(grid.particle_cell(i), ranges);
         // Dry walls (no fluid in the neighbour cells) keep the background.
@@ -288,12 +386,16 @@ namespace seepfail::sph
           wet = wet || fluid_before[ranges[k + 1]] > fluid_before[ranges[k]];
         if (!wet)
           {
-            ps.p[i] = pb;
+            if (is_wall)
+              ps.p[i] = pb;
+            else
+              ps.v[i].setZero();
             continue;
           }
         const Vec<dim> xi = ps.x[i];
         double         sw = 0, spw = 0;
         Vec<dim>       srw = Vec<dim>::Zero();
+        Vec<dim>       svw = Vec<dim>::Zero();
         for (std::size_t k = 0; k < ranges.size(); k += 2)
           for (std::uint32_t j = ranges[k]; j < ranges[k + 1]; ++j)
             {
@@ -308,7 +410,16 @@ namespace seepfail::sph
               sw += w;
               spw += ps.p[j] * w;
               srw += ps.rho[j] * w * r;
+              svw += w * ps.v[j];
             }
+        if (!is_wall)
+          {
+            // Inflow layer: the normal part of the Shepard-averaged fluid
+            // velocity, never outwards.
+            const double vn = sw > 0 ? std::max(0.0, svw.dot(*n_in) / sw) : 0.0;
+            ps.v[i]         = vn * *n_in;
+            continue;
+          }
         double p = pb;
         if (sw > 0)
           p = (spw + prm.gravity.dot(srw)) / sw;
@@ -582,14 +693,16 @@ namespace seepfail::sph
   void
   Solver<dim>::step()
   {
-    const std::size_t n       = ps.size();
-    const double      t0      = now();
-    const double      half    = 0.5 * dt;
-    const double      step_dt = dt;
+    std::size_t  n       = ps.size();
+    const double t0      = now();
+    const double half    = 0.5 * dt;
+    const double step_dt = dt;
     // Half kick and drift.
 #pragma omp parallel for schedule(static) if (n > parallel_threshold)
     for (std::size_t i = 0; i < n; ++i)
       {
+        if (ps.kind[i] == ParticleKind::pressure)
+          ps.x[i] += step_dt * ps.v[i]; // inflow layers (v = 0 if closed)
         if (ps.kind[i] != ParticleKind::fluid)
           continue;
         ps.v[i] += half * ps.a[i];
@@ -597,6 +710,8 @@ namespace seepfail::sph
       }
     t += step_dt;
     ++steps;
+    open_boundaries();
+    n = ps.size();
     check_state("the drift");
     const double t1 = now();
     sort_particles();
@@ -689,6 +804,7 @@ namespace seepfail::sph
     d.dt   = dt;
     d.phase_mass.assign(phase_table.size(), 0.0);
     d.phase_count.assign(phase_table.size(), 0);
+    d.inflow_mass = inflow_mass;
     for (std::size_t i = 0; i < ps.size(); ++i)
       {
         if (ps.kind[i] != ParticleKind::fluid)

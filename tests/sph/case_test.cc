@@ -155,7 +155,10 @@ namespace
 {
   /** Water column on an open pressure boundary that carries p(t). */
   double
-  mean_vertical_speed_on_pressure_boundary(double p_bottom, double t_end)
+  mean_vertical_speed_on_pressure_boundary(double  p_bottom,
+                                           double  t_end,
+                                           bool    inflow       = false,
+                                           double *inflow_ratio = nullptr)
   {
     const double    L = 0.05, H = 0.05, dp = 0.0025;
     CaseDescription c;
@@ -170,12 +173,19 @@ namespace
     b.reference_level     = 0.0;
     b.times               = {0.0, 1.0};
     b.pressures           = {p_bottom, p_bottom};
+    b.inflow              = inflow;
     c.pressure_boundaries = {b};
     FillRegion f;
     f.box   = Box{{0, 0, 0}, {L, H, 0}};
     c.fills = {f};
-    Solver<2> s(solver_parameters<2>(c), c.phases, build_particles<2>(c));
+    Solver<2>    s(solver_parameters<2>(c), c.phases, build_particles<2>(c));
+    const double m0 = s.diagnostics().phase_mass[0];
     s.advance_to(t_end);
+    if (inflow_ratio)
+      *inflow_ratio = s.diagnostics().inflow_mass[0] / m0;
+    EXPECT_NEAR(s.diagnostics().phase_mass[0] - s.diagnostics().inflow_mass[0],
+                m0,
+                1e-12 * m0);
     double m = 0, mv = 0;
     for (std::size_t i = 0; i < s.particles().size(); ++i)
       if (s.particles().kind[i] == ParticleKind::fluid)
@@ -233,4 +243,28 @@ TEST(Geometry, PolylineTankHoldsWaterAtRest)
   std::cout << "polyline tank: max speed after 0.2 s " << d.max_speed
             << " m/s\n";
   EXPECT_LT(d.max_speed, 0.05 * std::sqrt(9.81 * H));
+}
+
+// With inflow the layer feeds the column: a hydrostatic head lets almost
+// nothing in, a 1.5 x head keeps pushing water in and the column keeps
+// rising (mass balance: mass now = initial + inflow, exactly).
+TEST(PressureBoundary, InflowLayerLetsWaterInUnderAHigherHead)
+{
+  const double rho_g_H = 1000 * 9.81 * 0.05;
+  double       in_rest = 0, in_high = 0;
+  const double v_rest =
+    mean_vertical_speed_on_pressure_boundary(rho_g_H, 0.1, true, &in_rest);
+  const double v_high = mean_vertical_speed_on_pressure_boundary(1.5 * rho_g_H,
+                                                                 0.1,
+                                                                 true,
+                                                                 &in_high);
+  std::cout << "inflow after 0.1 s: hydrostatic head " << 100 * in_rest
+            << " % of the column mass (mean v " << v_rest << " m/s), 1.5 x "
+            << "head " << 100 * in_high << " % (mean v " << v_high << " m/s)\n";
+  EXPECT_LT(in_rest, 0.01);
+  EXPECT_GT(in_high, 0.05);
+  // Still rising at 0.1 s (a closed layer lets the column fall back: see
+  // the test above); the rise is slower than a rigid column's 0.5 g t, the
+  // quantitative check of the inflow against a head-driven flow is open.
+  EXPECT_GT(v_high, 0.02);
 }

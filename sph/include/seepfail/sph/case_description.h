@@ -54,6 +54,9 @@ namespace seepfail::sph
     std::vector<double> pressures{0.0}; ///< pressure at reference level [Pa]
     double              reference_level = 0.0; ///< height of the table [m]
     std::string         phase = "water"; ///< phase whose density gives the head
+    /** @brief Whether fluid may enter through the layer (false: a closed
+     *         layer of fixed particles that only imposes the pressure). */
+    bool inflow = true;
   };
 
   /** @brief Numerical options (see SolverParameters for the meaning). */

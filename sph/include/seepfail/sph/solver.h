@@ -59,10 +59,17 @@ namespace seepfail::sph
   {
     Vec<dim>            lower = Vec<dim>::Zero(); ///< box corner [m]
     Vec<dim>            upper = Vec<dim>::Zero(); ///< box corner [m]
-    std::vector<double> times;       ///< table times [s], increasing
-    std::vector<double> pressures;   ///< pressure at the reference level [Pa]
-    double reference_level = 0.0;    ///< height of the table pressure [m]
-    double density         = 1000.0; ///< fluid density for the head [kg/m^3]
+    std::vector<double> times;     ///< table times [s], increasing
+    std::vector<double> pressures; ///< pressure at the reference level [Pa]
+    double       reference_level = 0.0; ///< height of the table pressure [m]
+    double       density = 1000.0;      ///< fluid density for the head [kg/m^3]
+    std::uint8_t phase   = 0;           ///< phase of the fluid let in
+    /** Unit normal of the face through which fluid enters the domain
+     *  (zero: a closed layer of fixed particles).  The layer particles move
+     *  with the normal part of the neighbouring fluid velocity (inflow only);
+     *  one that crosses the face becomes a fluid particle and a new layer
+     *  particle appears one layer thickness behind it. */
+    Vec<dim> inflow_normal = Vec<dim>::Zero();
 
     /** @brief Pressure at the reference level at time @p t [Pa]. */
     double
@@ -121,6 +128,7 @@ namespace seepfail::sph
     double                   dt   = 0;    ///< time step [s]
     std::vector<double>      phase_mass;  ///< mass per phase [kg]
     std::vector<std::size_t> phase_count; ///< particles per phase
+    std::vector<double>      inflow_mass; ///< mass let in per phase [kg]
     Vec<dim>                 momentum          = Vec<dim>::Zero(); ///< [kg m/s]
     double                   kinetic_energy    = 0;                ///< [J]
     double                   max_speed         = 0;                ///< [m/s]
@@ -257,6 +265,10 @@ namespace seepfail::sph
     compute_time_step();
     void
     check_state(const char *stage) const;
+    void
+    open_boundaries();
+    const Vec<dim> *
+    inflow_normal_of(std::size_t i) const;
     [[noreturn]] void
     fail(const std::string &what, std::size_t particle) const;
 
@@ -268,6 +280,8 @@ namespace seepfail::sph
     std::vector<std::uint32_t>   nbr;       ///< pair list, nbr_cap per particle
     std::vector<std::uint32_t>   nbr_count; ///< pairs listed per particle
     std::uint32_t                nbr_cap = 0;  ///< slots per particle
+    std::uint32_t                next_id = 0;  ///< id of the next new particle
+    std::vector<double>          inflow_mass;  ///< mass let in per phase [kg]
     std::vector<std::uint32_t>   fluid_before; ///< fluid prefix count
     double                       t     = 0;
     double                       dt    = 0;
