@@ -186,6 +186,8 @@ namespace seepfail::sph
       std::vector<std::string> c{"time_s", "step", "dt_s"};
       for (const auto &p : phases)
         c.push_back("mass_" + p.name + "_kg");
+      for (const auto &p : phases)
+        c.push_back("inflow_mass_" + p.name + "_kg");
       const char *axis[] = {"x", "y", "z"};
       for (int d = 0; d < dim; ++d)
         c.push_back(std::string("momentum_") + axis[d] + "_kg_m_per_s");
@@ -214,6 +216,8 @@ namespace seepfail::sph
     std::vector<double> row{d.time, double(d.step), d.dt};
     for (const double m : d.phase_mass)
       row.push_back(m);
+    for (std::size_t k = 0; k < d.phase_mass.size(); ++k)
+      row.push_back(k < d.inflow_mass.size() ? d.inflow_mass[k] : 0.0);
     for (int k = 0; k < dim; ++k)
       row.push_back(d.momentum[k]);
     row.push_back(d.kinetic_energy);
