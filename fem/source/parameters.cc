@@ -386,6 +386,12 @@ namespace seepfail::fem
                       "1.0",
                       Double(0, 1),
                       "Picard under-relaxation factor [-].");
+    prm.declare_entry("Minimum moisture capacity",
+                      "1e-4",
+                      Double(0),
+                      "Floor of C = dtheta/dpsi in the Picard matrix [1/m]; "
+                      "it changes the iteration, not the converged (mass-"
+                      "conservative) step.");
     prm.declare_entry("Maximum update",
                       "0",
                       Double(0),
@@ -581,6 +587,7 @@ namespace seepfail::fem
     solver.tolerance      = prm.get_double("Tolerance");
     solver.relaxation     = prm.get_double("Relaxation");
     solver.max_update     = prm.get_double("Maximum update");
+    solver.min_capacity   = prm.get_double("Minimum moisture capacity");
     prm.leave_subsection();
     prm.enter_subsection("Linear solver");
     solver.linear_solver         = prm.get("Solver");

@@ -517,7 +517,11 @@ namespace seepfail::fem
           // Lumped storage (Celia et al. 1990, eq. 16 with nodal quadrature)
           for (unsigned int q = 0; q < q_mass.size(); ++q)
             {
-              const double C  = s.moisture_capacity(psi_m[q]);
+              // C only drives the iteration (the converged step balances
+              // theta itself), so a floor is free: it stops dry nodes,
+              // where C -> 0, from jumping by -(theta^m - theta^n)/C
+              const double C  = std::max(s.moisture_capacity(psi_m[q]),
+                                        parameters.solver.min_capacity);
               const double SS = s.specific_storage * s.saturation(psi_m[q]);
               const double th = s.water_content(psi_m[q]);
               const double tn = s.water_content(psi_n[q]);
@@ -642,7 +646,24 @@ namespace seepfail::fem
   unsigned int
   RichardsProblem<dim>::solve_linear()
   {
-    const auto   &sp = parameters.solver;
+    const auto &sp = parameters.solver;
+    // Symmetric Jacobi scaling D^{-1/2} A D^{-1/2}: rows of dry soil (k_r
+    // and C tiny) are many orders smaller than saturated ones, and an
+    // unscaled relative tolerance would leave them unsolved.
+    PETScWrappers::MPI::Vector scale(owned, comm);
+    MatGetDiagonal(matrix, scale);
+    {
+      PetscScalar *x;
+      PetscInt     n_local;
+      VecGetLocalSize(scale, &n_local);
+      VecGetArray(scale, &x);
+      for (PetscInt k = 0; k < n_local; ++k)
+        x[k] = 1.0 / std::sqrt(std::max(std::abs(x[k]), 1e-300));
+      VecRestoreArray(scale, &x);
+    }
+    MatDiagonalScale(matrix, scale, scale);
+    VecPointwiseMult(rhs, rhs, scale);
+    VecPointwiseDivide(psi_owned, psi_owned, scale);
     SolverControl control(sp.linear_max_iterations,
                           std::max(sp.linear_tolerance * rhs.l2_norm(), 1e-30));
     PETScWrappers::PreconditionBoomerAMG::AdditionalData data;
@@ -659,6 +680,7 @@ namespace seepfail::fem
         PETScWrappers::SolverCG solver(control, comm);
         solver.solve(matrix, psi_owned, rhs, amg);
       }
+    VecPointwiseMult(psi_owned, psi_owned, scale);
     constraints.distribute(psi_owned);
     ++n_linear_solves;
     return control.last_step();

@@ -74,3 +74,21 @@ TEST(SheetPileTank, SlitSeparatesHeadsAndPrismSafetyFactorIsPlausible)
   EXPECT_GT(dH_cr, 0.05);
   EXPECT_LT(dH_cr, 0.3);
 }
+
+TEST(RechargeCase, ReportsARisingWaterTableUnderTheInfiltration)
+{
+  auto p = read_case(cases / "fem_recharge.prm");
+  p.time.end_time  = 1440; // two output times of the 2 h case
+  p.post.vtu       = false;
+  p.validate();
+  const auto             dir = test_support::scratch("recharge");
+  seepfail::RunDirectory run(dir, "recharge", "test", true);
+  run_seepage_analysis(p, run, MPI_COMM_SELF);
+  ASSERT_TRUE(std::filesystem::exists(dir / "fem_water_table.csv"));
+  ASSERT_TRUE(std::filesystem::exists(dir / "fem_phreatic_line_0002.csv"));
+  const auto r = run.results();
+  EXPECT_LT(r.at("fem_water_balance_relative_error").get<double>(), 1e-5);
+  // infiltration enters through the recharge strip
+  EXPECT_GT(
+    r.at("fem_boundary_inflow_m3_per_s").at("top_recharge").get<double>(), 0);
+}
