@@ -3,7 +3,8 @@ add_executable(seepfail seepfail.cc)
 target_link_libraries(seepfail PRIVATE seepfail_coupling)
 target_link_libraries(seepfail PRIVATE CLI11::CLI11)
 target_compile_definitions(seepfail PRIVATE
-  SEEPFAIL_SOURCE_REPORT_SCRIPT="${CMAKE_CURRENT_SOURCE_DIR}/plot_report.py")
+  SEEPFAIL_SOURCE_REPORT_SCRIPT="${CMAKE_CURRENT_SOURCE_DIR}/plot_report.py"
+  SEEPFAIL_SOURCE_CASES_DIR="${CMAKE_CURRENT_SOURCE_DIR}/cases")
 seepfail_target_options(seepfail)
 install(TARGETS seepfail RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(DIRECTORY cases/ DESTINATION ${CMAKE_INSTALL_DATADIR}/seepfail/cases)

@@ -5,13 +5,11 @@
  * Exit codes: 0 success; 1 the analysis failed while running; 2 bad input
  * (usage, case file) -- in that case nothing was computed or written.
  */
-#include <seepfail/common/csv.h>
 #include <seepfail/common/progress.h>
 #include <seepfail/common/run_directory.h>
 #include <seepfail/common/version.h>
 #include <seepfail/coupling/case_file.h>
 #include <seepfail/fem/benchmark.h>
-#include <seepfail/fem/holding_test.h>
 #include <seepfail/sph/benchmark.h>
 
 #include <deal.II/base/mpi.h>
@@ -19,6 +17,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include <algorithm>
 #include <array>
 #include <cstdio>
 #include <filesystem>
@@ -153,108 +152,117 @@ namespace
         run.add_file(line, "figure");
   }
 
+  /** Folder of the shipped case files: installed, else the source's. */
+  std::filesystem::path
+  cases_directory()
+  {
+    std::error_code ec;
+    const auto      self = std::filesystem::read_symlink("/proc/self/exe", ec);
+    if (!ec)
+      {
+        const auto installed =
+          self.parent_path().parent_path() / "share/seepfail/cases";
+        if (std::filesystem::exists(installed))
+          return installed;
+      }
+    return SEEPFAIL_SOURCE_CASES_DIR;
+  }
+
   /**
-   * The seed's eight holding tests (P1 Table 2.1.2) with the slow
-   * air-bubble model, in the seed's own 1D evaluation; a table on standard
-   * output and, per case, the history of air volume, void ratio, i_cr, i
-   * and FS (as P1 Fig. 6.1.1) as CSV in @p output.
+   * The seed's eight holding tests (P1 Table 2.1.2): runs every
+   * apps/cases/holding_*.prm with the air-bubble model into
+   * @p output/<case>/ and prints predicted against observed failure and the
+   * re-raising head of the cases that hold.
    */
   int
-  command_holding_tests(const std::string &output, bool figures)
+  command_holding_tests(const std::string &output, const bool figures)
   {
     if (!is_root(MPI_COMM_WORLD))
       return 0;
-    RunDirectory run(output, "(built-in: P1 Table 2.1.2)", version_string);
+    std::vector<std::filesystem::path> files;
+    for (const auto &entry :
+         std::filesystem::directory_iterator(cases_directory()))
+      {
+        const auto name = entry.path().filename().string();
+        if (name.rfind("holding_", 0) == 0 &&
+            entry.path().extension() == ".prm")
+          files.push_back(entry.path());
+      }
+    std::sort(files.begin(), files.end());
+    if (files.empty())
+      {
+        report_error(MPI_COMM_WORLD,
+                     "no holding_*.prm case files in " +
+                       cases_directory().string());
+        return exit_bad_input;
+      }
+    RunDirectory all(output,
+                     cases_directory().string() + "/holding_*.prm",
+                     version_string);
     try
       {
-        std::printf("%-5s %-6s %8s  %-16s %6s  %-18s %-18s %8s\n",
+        std::printf("%-5s %8s  %-13s %6s  %-16s %-16s %9s\n",
                     "case",
-                    "ground",
                     "dH/dHcr",
-                    "DO (I_ss)",
+                    "I_ss",
                     "FS_0",
                     "predicted",
                     "seed (P1 T2.1.2)",
                     "re-raise");
-        int n_right = 0, n_cases = 0;
-        for (const auto &c : fem::seed_holding_cases())
+        int n_right = 0;
+        for (const auto &file : files)
           {
-            const auto r =
-              fem::run_seed_holding_case(c, fem::AirBubbleParameters{});
-            const double dh_cr = c.dense ? 0.194 : 0.142;
-            char         pred[32], seen[32], state[32];
+            const coupling::Case c(file);
+            RunDirectory         run(std::filesystem::path(output) /
+                               c.holding_test().name,
+                             file.string(),
+                             version_string);
+            coupling::run_case(c, run, MPI_COMM_WORLD);
+            if (figures)
+              draw_figures(run);
+            run.finish();
+            const auto r        = run.results();
+            const bool failed   = r["failed"];
+            const bool observed = c.holding_test().observed_failure;
+            char       pred[32], seen[32], reraise[16] = "-";
             std::snprintf(pred,
                           sizeof pred,
-                          r.failed ? "fails at %.1f h" : "no failure",
-                          r.failure_time_h);
+                          failed ? "fails at %.1f h" : "no failure",
+                          r["failure_time_h"].get<double>());
             std::snprintf(seen,
                           sizeof seen,
-                          c.failed ? "fails at %.0f h" : "no failure",
-                          c.failure_h);
-            std::snprintf(state,
-                          sizeof state,
-                          "%s (%+.0f%%)",
-                          c.do_state.substr(0, 5).c_str(),
-                          fem::iss_of_do_state(c.do_state));
-            std::printf("%-5s %-6s %8.2f  %-16s %6.3f  %-18s %-18s %8s\n",
-                        c.name.c_str(),
-                        c.dense ? "dense" : "loose",
-                        c.head / dh_cr,
-                        state,
-                        r.history.front().safety_factor,
+                          observed ? "fails at %.0f h" : "no failure",
+                          c.holding_test().observed_failure_time);
+            if (!failed)
+              std::snprintf(reraise,
+                            sizeof reraise,
+                            "%.0f %%",
+                            100 *
+                              r["reraise_head_over_critical"].get<double>());
+            std::printf("%-5s %8.2f  %+5.1f %%      %6.3f  %-16s %-16s %9s\n",
+                        c.holding_test().name.c_str(),
+                        r["head_over_critical"].get<double>(),
+                        r["iss_percent"].get<double>(),
+                        r["fs_initial"].get<double>(),
                         pred,
                         seen,
-                        r.failed ? "-"
-                                 : (std::to_string(
-                                      int(std::lround(100 * r.reraise_ratio))) +
-                                    " %")
-                                     .c_str());
-            n_right += r.failed == c.failed;
-            ++n_cases;
-            CsvTable csv(run.file("holding_" + c.name + ".csv"),
-                         {"time_h",
-                          "air_volume_m3_per_m",
-                          "void_ratio",
-                          "i_cr",
-                          "i",
-                          "safety_factor",
-                          "seepage_length_m",
-                          "heave_m"},
-                         {"holding test " + c.name + " (P1 Table 2.1.2), " +
-                          "FS_cr = " + std::to_string(r.fs_critical)});
-            for (const auto &h : r.history)
-              csv.add_row({h.time_h,
-                           h.air_volume,
-                           h.void_ratio,
-                           h.i_cr,
-                           h.i,
-                           h.safety_factor,
-                           h.seepage_length,
-                           h.heave});
-            csv.flush();
-            run.add_file("holding_" + c.name + ".csv",
-                         "air, e, i_cr, i, FS over time");
-            run.set_result(c.name,
-                           {{"failed", r.failed},
-                            {"failure_time_h", r.failure_time_h},
-                            {"seed_failed", c.failed},
-                            {"seed_failure_time_h", c.failure_h},
-                            {"reraise_ratio", r.reraise_ratio}});
+                        reraise);
+            n_right += failed == observed;
+            all.set_result(c.holding_test().name, r);
           }
-        std::printf("classification right in %d of %d cases; results in %s/\n",
+        std::printf("classification right in %d of %zu cases; results in "
+                    "%s/<case>/\n",
                     n_right,
-                    n_cases,
+                    files.size(),
                     output.c_str());
-        run.set_result("classification_right", n_right);
-        if (figures)
-          draw_figures(run);
-        run.finish();
+        all.set_result("classification_right", n_right);
+        all.finish();
         return 0;
       }
     catch (const std::exception &e)
       {
-        run.fail(e.what());
-        report_error(MPI_COMM_WORLD, e.what());
+        all.fail(coupling::message_of(e));
+        report_error(MPI_COMM_WORLD, coupling::message_of(e));
         return exit_failed;
       }
   }

@@ -4,6 +4,10 @@
 # sanitizers on request.
 function(seepfail_target_options target)
   target_compile_options(${target} PRIVATE -Wall -Wextra)
+  # deal_ii_initialize_cached_variables() empties CMAKE_CXX_FLAGS_RELEASE,
+  # so the optimisation of a Release build is set here, per target.
+  target_compile_options(${target} PRIVATE $<$<NOT:$<CONFIG:Debug>>:-O2>)
+  target_compile_definitions(${target} PRIVATE $<$<NOT:$<CONFIG:Debug>>:NDEBUG>)
   if(SEEPFAIL_WERROR)
     target_compile_options(${target} PRIVATE -Werror)
   endif()

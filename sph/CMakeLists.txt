@@ -10,12 +10,11 @@ target_include_directories(seepfail_sph SYSTEM PRIVATE ${HDF5_C_INCLUDE_DIRS} ${
 target_link_libraries(seepfail_sph
   PUBLIC seepfail_common Eigen3::Eigen OpenMP::OpenMP_CXX
   PRIVATE ${HDF5_C_LIBRARIES} ${HDF5_LIBRARIES} MPI::MPI_C)
-# deal_ii_initialize_cached_variables() empties CMAKE_CXX_FLAGS_RELEASE, so
-# the optimisation of the particle kernels is asked for here.
+seepfail_target_options(seepfail_sph)
+# The particle kernels get -O3 (after the -O2 of seepfail_target_options:
+# the last one wins) and, by default, this CPU's instruction set.
 target_compile_options(seepfail_sph PRIVATE $<$<NOT:$<CONFIG:Debug>>:-O3>)
-target_compile_definitions(seepfail_sph PRIVATE $<$<NOT:$<CONFIG:Debug>>:NDEBUG>)
 if(SEEPFAIL_NATIVE)
   target_compile_options(seepfail_sph PRIVATE $<$<NOT:$<CONFIG:Debug>>:-march=native>)
 endif()
-seepfail_target_options(seepfail_sph)
 seepfail_install_library(seepfail_sph ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -22,6 +22,8 @@ namespace seepfail::coupling
           return "sph";
         case AnalysisKind::staged:
           return "staged";
+        case AnalysisKind::holding:
+          return "holding test";
       }
     return "unknown";
   }
@@ -32,11 +34,13 @@ namespace seepfail::coupling
     prm.declare_entry(
       "Analysis",
       "fem",
-      dealii::Patterns::Selection("fem|sph|staged"),
+      dealii::Patterns::Selection("fem|sph|staged|holding test"),
       "What the case computes: 'fem' = saturated-unsaturated seepage "
       "(Richards equation) on the mesh over time; 'sph' = a standalone SPH "
       "run of the particles described in subsection SPH; 'staged' = FEM "
-      "seepage, hand-off of the failing region to the SPH, mapping back.");
+      "seepage, hand-off of the failing region to the SPH, mapping back; "
+      "'holding test' = the seed's sheet-pile holding test with the "
+      "air-bubble model (subsections Holding test, Air bubbles).");
     prm.declare_entry("Title",
                       "",
                       dealii::Patterns::Anything(),
@@ -47,10 +51,15 @@ namespace seepfail::coupling
   AnalysisParameters::parse_parameters(dealii::ParameterHandler &prm)
   {
     const std::string k = prm.get("Analysis");
-    kind                = k == "sph"      ? AnalysisKind::sph
-                          : k == "staged" ? AnalysisKind::staged
-                                          : AnalysisKind::fem;
-    title               = prm.get("Title");
+    if (k == "sph")
+      kind = AnalysisKind::sph;
+    else if (k == "staged")
+      kind = AnalysisKind::staged;
+    else if (k == "holding test")
+      kind = AnalysisKind::holding;
+    else
+      kind = AnalysisKind::fem;
+    title = prm.get("Title");
   }
 
   void
@@ -59,6 +68,8 @@ namespace seepfail::coupling
     AnalysisParameters::declare_parameters(prm);
     fem::SeepageParameters::declare_parameters(prm);
     declare_sph_parameters(prm);
+    fem::declare_air_bubble_parameters(prm);
+    fem::HoldingTestParameters::declare_parameters(prm);
   }
 
   std::string
@@ -279,20 +290,27 @@ namespace seepfail::coupling
     const auto directory = std::filesystem::absolute(file).parent_path();
     try
       {
+        // Each analysis reads (and checks) only the modules it uses, so a
+        // standalone SPH case need not describe a mesh.
         analysis_parameters.parse_parameters(prm);
-        fem_parameters.parse_parameters(prm, directory);
-        sph_description = parse_sph_parameters(prm, directory);
         switch (analysis_parameters.kind)
           {
             case AnalysisKind::fem:
+              fem_parameters.parse_parameters(prm, directory);
               fem_parameters.validate();
               break;
             case AnalysisKind::sph:
+              sph_description = parse_sph_parameters(prm, directory);
               break;
             case AnalysisKind::staged:
               throw std::runtime_error(
                 "entry 'Analysis': 'staged' (the FEM -> SPH hand-off) is "
-                "not available in this version; allowed now: fem, sph");
+                "not available in this version; allowed now: fem, sph, "
+                "holding test");
+            case AnalysisKind::holding:
+              air_bubble_parameters = fem::parse_air_bubble_parameters(prm);
+              holding_test_parameters.parse_parameters(prm);
+              break;
           }
       }
     catch (const std::exception &e)
@@ -319,6 +337,9 @@ namespace seepfail::coupling
               "the SPH solver runs on one MPI process with OpenMP threads "
               "(set OMP_NUM_THREADS); start it without mpirun");
           sph::run_case(c.sph(), run);
+          break;
+        case AnalysisKind::holding:
+          fem::run_holding_test_case(c.holding_test(), c.air_bubbles(), run);
           break;
         case AnalysisKind::staged:
           throw std::runtime_error(

@@ -148,7 +148,7 @@ TEST(SeepfailCommand, HoldingTestsPrintTheSeedTableAndWriteCsv)
   EXPECT_EQ(r.exit_code, 0) << r.output;
   EXPECT_TRUE(contains(r.output, "classification right in 7 of 8")) << r.output;
   EXPECT_TRUE(contains(r.output, "D-3")) << r.output;
-  EXPECT_TRUE(fs::exists(out / "holding_L-2.csv"));
+  EXPECT_TRUE(fs::exists(out / "L-2" / "holding_test.csv"));
   std::ifstream in(out / "summary.json");
   std::string   text((std::istreambuf_iterator<char>(in)),
                    std::istreambuf_iterator<char>());

@@ -8,6 +8,7 @@
 #define SEEPFAIL_COUPLING_CASE_FILE_H
 
 #include <seepfail/common/run_directory.h>
+#include <seepfail/fem/air_bubble_parameters.h>
 #include <seepfail/fem/seepage_analysis.h>
 #include <seepfail/sph/case_description.h>
 
@@ -32,10 +33,12 @@ namespace seepfail::coupling
     /** A standalone SPH run (water, air, later soil). */
     sph,
     /** FEM seepage, hand-off of the failing region to SPH, mapping back. */
-    staged
+    staged,
+    /** The seed's holding test with the air-bubble model (P1 2.1, 6.1). */
+    holding
   };
 
-  /** @brief "fem", "sph" or "staged". */
+  /** @brief "fem", "sph", "staged" or "holding test". */
   std::string
   to_string(AnalysisKind kind);
 
@@ -137,6 +140,20 @@ namespace seepfail::coupling
       return sph_description;
     }
 
+    /** @brief Air-bubble model parameters. */
+    const fem::AirBubbleParameters &
+    air_bubbles() const
+    {
+      return air_bubble_parameters;
+    }
+
+    /** @brief Holding-test description. */
+    const fem::HoldingTestParameters &
+    holding_test() const
+    {
+      return holding_test_parameters;
+    }
+
     /** @brief Every entry's value, for summary.json. */
     const nlohmann::json &
     parameters_as_json() const
@@ -145,11 +162,13 @@ namespace seepfail::coupling
     }
 
   private:
-    std::filesystem::path  case_file;
-    AnalysisParameters     analysis_parameters;
-    fem::SeepageParameters fem_parameters;
-    sph::CaseDescription   sph_description;
-    nlohmann::json         parameter_values;
+    std::filesystem::path      case_file;
+    AnalysisParameters         analysis_parameters;
+    fem::SeepageParameters     fem_parameters;
+    sph::CaseDescription       sph_description;
+    fem::AirBubbleParameters   air_bubble_parameters;
+    fem::HoldingTestParameters holding_test_parameters;
+    nlohmann::json             parameter_values;
   };
 
   /**
