@@ -8,6 +8,7 @@
 #include <functional>
 #include <regex>
 #include <sstream>
+#include <tuple>
 
 namespace seepfail::coupling
 {
@@ -91,28 +92,59 @@ namespace seepfail::coupling
 
   namespace
   {
-    /** Levenshtein distance, for "did you mean" hints. */
+    /** Edit distance with adjacent transpositions (optimal string
+     *  alignment), case-insensitive, for "did you mean" hints: "Tilte" is
+     *  one edit from "Title". */
     std::size_t
     edit_distance(const std::string &a, const std::string &b)
     {
-      std::vector<std::size_t> row(b.size() + 1);
-      for (std::size_t j = 0; j <= b.size(); ++j)
-        row[j] = j;
-      for (std::size_t i = 1; i <= a.size(); ++i)
+      const std::size_t                     n = a.size(), m = b.size();
+      std::vector<std::vector<std::size_t>> d(n + 1,
+                                              std::vector<std::size_t>(m + 1));
+      const auto same = [](const char x, const char y) {
+        return std::tolower(x) == std::tolower(y);
+      };
+      for (std::size_t i = 0; i <= n; ++i)
+        d[i][0] = i;
+      for (std::size_t j = 0; j <= m; ++j)
+        d[0][j] = j;
+      for (std::size_t i = 1; i <= n; ++i)
+        for (std::size_t j = 1; j <= m; ++j)
+          {
+            d[i][j] =
+              std::min({d[i - 1][j] + 1,
+                        d[i][j - 1] + 1,
+                        d[i - 1][j - 1] + (same(a[i - 1], b[j - 1]) ? 0 : 1)});
+            if (i > 1 && j > 1 && same(a[i - 1], b[j - 2]) &&
+                same(a[i - 2], b[j - 1]))
+              d[i][j] = std::min(d[i][j], d[i - 2][j - 2] + 1);
+          }
+      return d[n][m];
+    }
+
+    /** The subsection path ("FEM/Mesh") in force at line @p line of a
+     *  .prm file: subsection ... end nesting up to that line. */
+    std::string
+    subsection_at_line(const std::filesystem::path &file,
+                       const unsigned int           line)
+    {
+      std::ifstream            in(file);
+      std::vector<std::string> stack;
+      std::string              text;
+      const std::regex         open("^\\s*subsection\\s+(.*?)\\s*(#.*)?$");
+      const std::regex         close("^\\s*end\\s*(#.*)?$");
+      for (unsigned int k = 1; k < line && std::getline(in, text); ++k)
         {
-          std::size_t diagonal = row[0];
-          row[0]               = i;
-          for (std::size_t j = 1; j <= b.size(); ++j)
-            {
-              const std::size_t up = row[j];
-              const bool        same =
-                std::tolower(a[i - 1]) == std::tolower(b[j - 1]);
-              row[j] = std::min(
-                {row[j] + 1, row[j - 1] + 1, diagonal + (same ? 0 : 1)});
-              diagonal = up;
-            }
+          std::smatch m;
+          if (std::regex_match(text, m, open))
+            stack.push_back(m[1].str());
+          else if (std::regex_match(text, close) && !stack.empty())
+            stack.pop_back();
         }
-      return row[b.size()];
+      std::string path;
+      for (const auto &s : stack)
+        path += (path.empty() ? "" : "/") + s;
+      return path;
     }
 
     /** The documented JSON tree of every declared entry. */
@@ -217,9 +249,11 @@ namespace seepfail::coupling
   }
 
   std::vector<std::string>
-  closest_entry_names(const std::string &name)
+  closest_entry_names(const std::string &name, const std::string &subsection)
   {
-    std::vector<std::pair<std::size_t, std::string>> candidates;
+    // Rank: entries of the subsection the typo is in first, then the
+    // distance.
+    std::vector<std::tuple<bool, std::size_t, std::string>> candidates;
     for_each_entry(declared_tree(),
                    "",
                    [&](const std::string &path,
@@ -227,19 +261,21 @@ namespace seepfail::coupling
                        const nlohmann::json &) {
                      const std::size_t d = edit_distance(name, key);
                      if (d <= 3 && d < key.size())
-                       candidates.emplace_back(d,
+                       candidates.emplace_back(path != subsection,
+                                               d,
                                                path.empty() ? key
                                                             : path + "/" + key);
                    });
     std::stable_sort(candidates.begin(),
                      candidates.end(),
                      [](const auto &a, const auto &b) {
-                       return a.first < b.first;
+                       return std::tie(std::get<0>(a), std::get<1>(a)) <
+                              std::tie(std::get<0>(b), std::get<1>(b));
                      });
     std::vector<std::string> names;
     for (const auto &c : candidates)
       if (names.size() < 3)
-        names.push_back(c.second);
+        names.push_back(std::get<2>(c));
     return names;
   }
 
@@ -274,7 +310,11 @@ namespace seepfail::coupling
                               match,
                               std::regex("No entry with name <([^>]*)>")))
           {
-            const auto near = closest_entry_names(match[1].str());
+            std::smatch line;
+            std::string subsection;
+            if (std::regex_search(m, line, std::regex("Line <([0-9]+)>")))
+              subsection = subsection_at_line(file, std::stoul(line[1].str()));
+            const auto near = closest_entry_names(match[1].str(), subsection);
             if (!near.empty())
               {
                 m += " Did you mean";

@@ -123,7 +123,8 @@ TEST(SeepfailCommand, ParamsPrintsDocumentationAllowedValuesAndDefaults)
   const auto r = seepfail("params");
   EXPECT_EQ(r.exit_code, 0);
   EXPECT_TRUE(contains(r.output, "set Analysis = fem")) << r.output;
-  EXPECT_TRUE(contains(r.output, "# Allowed: [Selection fem|sph|staged ]"));
+  EXPECT_TRUE(
+    contains(r.output, "# Allowed: [Selection fem|sph|staged|holding test ]"));
   EXPECT_TRUE(contains(r.output, "subsection SPH"));
   EXPECT_TRUE(contains(r.output, "subsection FEM"));
   const auto j = seepfail("params --format json");

@@ -86,10 +86,12 @@ namespace seepfail::coupling
 
   /**
    * @brief Declared entry names closest to a misspelt @p name (edit distance
-   *        at most 3), as "subsection/entry" paths.
+   *        with transpositions at most 3), as "subsection/entry" paths,
+   *        those in @p subsection (where the typo stands) first.
    */
   std::vector<std::string>
-  closest_entry_names(const std::string &name);
+  closest_entry_names(const std::string &name,
+                      const std::string &subsection = "");
 
   /**
    * @brief A parsed and validated case file.
