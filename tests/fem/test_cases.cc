@@ -77,9 +77,9 @@ TEST(SheetPileTank, SlitSeparatesHeadsAndPrismSafetyFactorIsPlausible)
 
 TEST(RechargeCase, ReportsARisingWaterTableUnderTheInfiltration)
 {
-  auto p = read_case(cases / "fem_recharge.prm");
-  p.time.end_time  = 1440; // two output times of the 2 h case
-  p.post.vtu       = false;
+  auto p          = read_case(cases / "fem_recharge.prm");
+  p.time.end_time = 1440; // two output times of the 2 h case
+  p.post.vtu      = false;
   p.validate();
   const auto             dir = test_support::scratch("recharge");
   seepfail::RunDirectory run(dir, "recharge", "test", true);
@@ -90,5 +90,6 @@ TEST(RechargeCase, ReportsARisingWaterTableUnderTheInfiltration)
   EXPECT_LT(r.at("fem_water_balance_relative_error").get<double>(), 1e-5);
   // infiltration enters through the recharge strip
   EXPECT_GT(
-    r.at("fem_boundary_inflow_m3_per_s").at("top_recharge").get<double>(), 0);
+    r.at("fem_boundary_inflow_m3_per_s").at("top_recharge").get<double>(),
+    0);
 }

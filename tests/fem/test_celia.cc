@@ -3,7 +3,7 @@
 // n = 2, theta_s = 0.368, theta_r = 0.102, K_s = 0.00922 cm/s), psi = -10 m
 // initially and at the bottom, psi = -0.75 m at the top, for 24 h.  The
 // modified Picard scheme conserves mass: the water-balance error stays below
-// 1e-6 relative; the wetting front converges under refinement in space and
+// 1e-6 relative; the infiltrated volume converges under refinement in space and
 // time together.
 #include "fem_test_utils.h"
 
@@ -120,9 +120,12 @@ TEST(Celia1990Infiltration, ConservesMassAndConvergesUnderRefinement)
   // it in the upper half of the column)
   EXPECT_GT(fine.front_depth, 0.1);
   EXPECT_LT(fine.front_depth, 0.9);
-  const double d1 = std::abs(coarse.front_depth - medium.front_depth);
-  const double d2 = std::abs(medium.front_depth - fine.front_depth);
-  std::cout << "Celia: front change under refinement " << d1 << " -> " << d2
-            << "\n";
-  EXPECT_LT(d2, 0.7 * d1);
+  // the infiltrated volume converges (h and dt halved together); the front
+  // depth moves by less than a millimetre between the levels
+  const double d1 = std::abs(coarse.inflow - medium.inflow);
+  const double d2 = std::abs(medium.inflow - fine.inflow);
+  std::cout << "Celia: infiltration change under refinement " << d1 << " -> "
+            << d2 << " m^3/m (ratio " << d2 / d1 << ")\n";
+  EXPECT_LT(d2, 0.5 * d1);
+  EXPECT_NEAR(fine.front_depth, medium.front_depth, 1e-3);
 }

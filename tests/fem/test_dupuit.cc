@@ -73,8 +73,7 @@ namespace
       return 0;
     const unsigned int n = 20000; // Simpson
     const double       h = (b - a) / n;
-    double             s = vg.relative_conductivity(a) +
-               vg.relative_conductivity(b);
+    double s = vg.relative_conductivity(a) + vg.relative_conductivity(b);
     for (unsigned int k = 1; k < n; ++k)
       s += (k % 2 ? 4 : 2) * vg.relative_conductivity(a + k * h);
     return s * h / 3 + std::max(psi, 0.0);
@@ -93,8 +92,8 @@ TEST(RectangularDam, DischargeMatchesCharnyWithSeepageFaceFoundBySolver)
   EXPECT_NEAR(q_in, q_out, 1e-6 * q_in); // steady: what enters leaves
 
   // Charny's identity with the Kirchhoff potential on the two faces
-  double             right = 0;
-  const unsigned int n     = 300;
+  double               right = 0;
+  const unsigned int   n     = 300;
   dealii::Tensor<1, 2> g;
   for (unsigned int k = 0; k < n; ++k)
     {
@@ -103,17 +102,17 @@ TEST(RectangularDam, DischargeMatchesCharnyWithSeepageFaceFoundBySolver)
       ASSERT_TRUE(problem.evaluate(dealii::Point<2>(L, z), psi, g));
       right += kirchhoff(psi) * T / n;
     }
-  const double I     = kirchhoff(0.0);
-  const double left  = h1 * h1 / 2 + I * h1; // psi = h1 - z >= 0
-  const double exact = K / L * (left - right);
+  const double I      = kirchhoff(0.0);
+  const double left   = h1 * h1 / 2 + I * h1; // psi = h1 - z >= 0
+  const double exact  = K / L * (left - right);
   const double dupuit = K * (h1 * h1 - h2 * h2) / (2 * L);
-  std::cout << "Rectangular dam: FEM q = " << q_in
-            << " m^2/s, Charny identity " << exact << " (error "
-            << std::abs(q_in - exact) / exact << "), Dupuit-Charny " << dupuit
-            << " (capillary excess " << (q_in - dupuit) / dupuit
-            << ", bound " << I * (h1 - h2) / (2 * L) * K / dupuit * 2
-            << "), " << problem.n_steps << " pseudo-steps, "
-            << problem.total_nonlinear << " Picard iterations\n";
+  std::cout << "Rectangular dam: FEM q = " << q_in << " m^2/s, Charny identity "
+            << exact << " (error " << std::abs(q_in - exact) / exact
+            << "), Dupuit-Charny " << dupuit << " (capillary excess "
+            << (q_in - dupuit) / dupuit << ", bound "
+            << I * (h1 - h2) / (2 * L) * K / dupuit * 2 << "), "
+            << problem.n_steps << " pseudo-steps, " << problem.total_nonlinear
+            << " Picard iterations\n";
   EXPECT_LT(std::abs(q_in - exact) / exact, 0.01);
   EXPECT_GT(q_in, dupuit * 0.99);
   EXPECT_LT(q_in, dupuit + K * I * (h1 - h2) / L);

@@ -135,13 +135,13 @@ namespace seepfail::fem
   /** @brief `subsection Nonlinear solver` and `Linear solver`. */
   struct SolverParameters
   {
-    unsigned int max_iterations   = 50;
-    double       tolerance        = 1e-7; ///< max |Δψ| [m]
-    double       relaxation       = 1.0;
-    double       max_update       = 0; ///< clip of |Δψ| per iteration [m]
+    unsigned int max_iterations = 50;
+    double       tolerance      = 1e-7; ///< max |Δψ| [m]
+    double       relaxation     = 1.0;
+    double       max_update     = 0; ///< clip of |Δψ| per iteration [m]
     double min_capacity = 1e-4; ///< floor of dθ/dψ in the Picard matrix [1/m]
-    std::string  linear_solver    = "cg";
-    double       linear_tolerance = 1e-10;
+    std::string  linear_solver         = "cg";
+    double       linear_tolerance      = 1e-10;
     unsigned int linear_max_iterations = 1000;
     double       amg_threshold         = 0.25;
   };
