@@ -3,6 +3,7 @@
 // and a Terzaghi prism safety factor of the right size.
 #include "fem_test_utils.h"
 
+#include <seepfail/fem/benchmark.h>
 #include <seepfail/fem/richards_problem.h>
 #include <seepfail/fem/seepage_output.h>
 
@@ -10,7 +11,9 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdlib>
 #include <filesystem>
+#include <sstream>
 
 using namespace seepfail::fem;
 
@@ -92,4 +95,19 @@ TEST(RechargeCase, ReportsARisingWaterTableUnderTheInfiltration)
   EXPECT_GT(
     r.at("fem_boundary_inflow_m3_per_s").at("top_recharge").get<double>(),
     0);
+}
+
+TEST(FemBenchmark, RunsAndPrintsOneRowPerLevel)
+{
+  // `seepfail bench fem` entry; SEEPFAIL_FEM_BENCH_LEVEL=N for more levels
+  unsigned int max_level = 0;
+  if (const char *l = std::getenv("SEEPFAIL_FEM_BENCH_LEVEL"))
+    max_level = std::stoi(l);
+  std::ostringstream out;
+  run_fem_benchmark(max_level, out, MPI_COMM_SELF);
+  std::cout << out.str();
+  unsigned int rows = 0;
+  for (char c : out.str())
+    rows += c == '\n';
+  EXPECT_EQ(rows, max_level + 3); // comment, header, one row per level
 }
