@@ -156,3 +156,18 @@ TEST(SeepfailCommand, HoldingTestsPrintTheSeedTableAndWriteCsv)
   EXPECT_TRUE(contains(text, "\"status\": \"finished\"")) << text;
   fs::remove_all(out);
 }
+
+TEST(SeepfailCommand, EveryShippedCaseFilePassesCheck)
+{
+  std::size_t n = 0;
+  for (const auto &entry :
+       fs::directory_iterator(fs::path(SEEPFAIL_SOURCE_DIR) / "apps/cases"))
+    {
+      if (entry.path().extension() != ".prm")
+        continue;
+      const auto r = seepfail("check " + entry.path().string());
+      EXPECT_EQ(r.exit_code, 0) << r.output;
+      ++n;
+    }
+  EXPECT_GE(n, 10u);
+}

@@ -90,3 +90,39 @@ TEST(CaseFile, JsonInputGivesTheSameValues)
   EXPECT_EQ(c.analysis().title, "from json");
   EXPECT_EQ(c.parameters_as_json()["Title"], "from json");
 }
+
+TEST(CaseFile, ShippedSphCasesParse)
+{
+  for (const char *name : {"sph_dam_break.prm",
+                           "sph_hydrostatic_tank.prm",
+                           "sph_rising_bubble.prm"})
+    {
+      const fs::path file = fs::path(SEEPFAIL_SOURCE_DIR) / "apps/cases" / name;
+      EXPECT_NO_THROW(seepfail::coupling::Case c(file)) << name;
+    }
+}
+
+TEST(CaseFile, SphFillBoxOutsideTheDomainIsNamed)
+{
+  const auto        file = write_case("sph_bad_box.prm",
+                               "set Analysis = sph\n"
+                                      "subsection SPH\n"
+                                      "  set Domain = 0,0 ; 0.3,0.2\n"
+                                      "  set Tank = 0,0 ; 0.3,0.2\n"
+                                      "  set Fill boxes = water: 0,0 ; 0.5,0.1\n"
+                                      "end\n");
+  const std::string m    = error_of(file);
+  EXPECT_NE(m.find("sph_bad_box.prm"), std::string::npos) << m;
+  EXPECT_NE(m.find("'Fill boxes'"), std::string::npos) << m;
+}
+
+TEST(CaseFile, ShippedHoldingCasesParse)
+{
+  for (const char *name : {"holding_L-1.prm", "holding_D-3.prm"})
+    {
+      const fs::path file = fs::path(SEEPFAIL_SOURCE_DIR) / "apps/cases" / name;
+      const seepfail::coupling::Case c(file);
+      EXPECT_EQ(c.analysis().kind, seepfail::coupling::AnalysisKind::holding);
+      EXPECT_FALSE(c.holding_test().name.empty());
+    }
+}
