@@ -187,6 +187,19 @@ namespace seepfail::fem
           }
         probes = std::make_unique<CsvTable>(run.file("fem_probes.csv"), c);
       }
+    if (post.prism)
+      safety = std::make_unique<CsvTable>(
+        run.file("fem_safety_factors.csv"),
+        std::vector<std::string>{"time_s",
+                                 "head_difference_m",
+                                 "prism_mean_excess_head_m",
+                                 "prism_safety_factor",
+                                 "prism_safety_factor_side_friction",
+                                 "min_local_safety_factor"},
+        std::vector<std::string>{
+          "Terzaghi (1943) prism D x D/2 downstream of the sheet pile: FS = "
+          "i_cr D / h_a; side friction: FS (1 + K0 tan phi); local FS = "
+          "i_cr / i_up (min over cells, singular at the pile tip)"});
     if (!post.water_table_stations.empty() && dim == 2)
       {
         std::vector<std::string> c = {"time_s"};
@@ -421,6 +434,19 @@ namespace seepfail::fem
   }
 
   template <int dim>
+  double
+  SeepageOutput<dim>::head_difference(const double t) const
+  {
+    double h = -std::numeric_limits<double>::infinity();
+    for (const auto &bc : problem.parameters.boundaries)
+      if ((bc.type == "total head" || bc.type == "reservoir") &&
+          !bc.hydrograph.rows.empty())
+        h = std::max(h, bc.hydrograph.value(t));
+    return std::isfinite(h) ? h - post.tailwater_head
+                            : std::numeric_limits<double>::quiet_NaN();
+  }
+
+  template <int dim>
   void
   SeepageOutput<dim>::write()
   {
@@ -518,6 +544,27 @@ namespace seepfail::fem
               }
           }
       }
+    if (safety)
+      {
+        const auto   prism = terzaghi_prism();
+        const double dh    = head_difference(t);
+        const double local = min_local_safety_factor();
+        safety->add_row({t,
+                         dh,
+                         prism.mean_excess_head,
+                         prism.safety_factor,
+                         prism.safety_factor_friction,
+                         local});
+        prism_history.push_back(
+          {dh, prism.safety_factor, prism.safety_factor_friction});
+        if (writer)
+          {
+            safety->flush();
+            run.add_file("fem_safety_factors.csv",
+                         "head difference, Terzaghi prism FS (plain and with "
+                         "side friction), minimum local FS over time");
+          }
+      }
     if (!post.exit_gradient_group.empty())
       {
         const auto rows = exit_gradient(post.exit_gradient_group);
@@ -566,6 +613,51 @@ namespace seepfail::fem
         run.set_result("fem_prism_safety_factor", p.safety_factor);
         run.set_result("fem_prism_safety_factor_side_friction",
                        p.safety_factor_friction);
+        // Critical head of a raising test: the head difference at which the
+        // prism FS first reaches 1, interpolated between output times.  If
+        // it never does, the saturated steady flow is linear in the head,
+        // so FS scales as 1/dH and dH_cr = dH FS from the last output.
+        for (const unsigned int which : {1u, 2u})
+          {
+            double dh_cr   = std::numeric_limits<double>::quiet_NaN();
+            bool   crossed = false;
+            for (std::size_t k = 0; k < prism_history.size(); ++k)
+              {
+                const auto &r = prism_history[k];
+                // Rows without a driving head (the initial state) say
+                // nothing about seepage failure.
+                if (!(r[0] > 0))
+                  continue;
+                if (r[which] <= 1.0)
+                  {
+                    dh_cr = r[0];
+                    if (k > 0 && prism_history[k - 1][0] > 0 &&
+                        prism_history[k - 1][which] > 1.0)
+                      {
+                        const auto  &q = prism_history[k - 1];
+                        const double w =
+                          (q[which] - 1.0) / (q[which] - r[which]);
+                        dh_cr = q[0] + w * (r[0] - q[0]);
+                      }
+                    crossed = true;
+                    break;
+                  }
+              }
+            if (!crossed && !prism_history.empty() &&
+                std::isfinite(prism_history.back()[0]) &&
+                std::isfinite(prism_history.back()[which]))
+              dh_cr = prism_history.back()[0] * prism_history.back()[which];
+            const std::string key =
+              which == 1 ? "fem_prism_critical_head_m"
+                         : "fem_prism_critical_head_side_friction_m";
+            if (std::isfinite(dh_cr))
+              {
+                run.set_result(key, dh_cr);
+                run.set_result(key + "_method",
+                               crossed ? "FS = 1 reached in the run"
+                                       : "scaled: dH FS at the last output");
+              }
+          }
       }
   }
 

@@ -50,7 +50,7 @@ TEST(CaseFiles, EveryFemCaseValidates)
   EXPECT_GE(n, 4u);
 }
 
-TEST(SheetPileTank, SlitSeparatesHeadsAndPrismSafetyFactorIsPlausible)
+TEST(SheetPileTank, PrismCriticalHeadsMatchTheSeedWithinTenPercent)
 {
   const auto p = read_case(cases / "sheet_pile_tank.prm");
   p.validate();
@@ -74,8 +74,18 @@ TEST(SheetPileTank, SlitSeparatesHeadsAndPrismSafetyFactorIsPlausible)
             << " -> dH_cr = " << dH_cr << " m (with side friction "
             << 0.1 * prism.safety_factor_friction
             << " m; seed P1 Table 2.1.1: 0.142 m)\n";
-  EXPECT_GT(dH_cr, 0.05);
-  EXPECT_LT(dH_cr, 0.3);
+  // DESIGN §6 / seed P1 Table 2.1.1: Delta H_cr = 142 mm (loose, D_r =
+  // 14 %) and 194 mm (dense, 81 %).  The plain prism is conservative (below
+  // the measurement); with side friction within 10 % of it.  Saturated
+  // steady flow is linear in the head and k cancels, so the dense ground's
+  // critical head is the loose one scaled by i_cr (e = 0.670 at 81 %).
+  const double dH_cr_friction = 0.1 * prism.safety_factor_friction;
+  EXPECT_LT(dH_cr, 0.142);
+  EXPECT_NEAR(dH_cr_friction, 0.142, 0.10 * 0.142);
+  const double icr_dense = 1.65 / (1 + 0.97 - 0.81 * 0.37);
+  const double dense     = dH_cr_friction * icr_dense / prism.critical_gradient;
+  EXPECT_LT(dH_cr * icr_dense / prism.critical_gradient, 0.194);
+  EXPECT_NEAR(dense, 0.194, 0.10 * 0.194);
 }
 
 TEST(RechargeCase, ReportsARisingWaterTableUnderTheInfiltration)

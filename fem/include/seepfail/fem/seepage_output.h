@@ -85,8 +85,14 @@ namespace seepfail::fem
     const PostprocessingParameters             &post;
     unsigned int                                counter = 0;
     std::vector<std::pair<double, std::string>> pvd;
-    std::unique_ptr<CsvTable>                   fluxes, probes, water_table;
-    double                                      max_exit_gradient = 0;
+    std::unique_ptr<CsvTable> fluxes, probes, water_table, safety;
+    /** (head difference [m], prism FS, FS with side friction) per output. */
+    std::vector<std::array<double, 3>> prism_history;
+
+    /** Largest total head prescribed at time @p t less the tailwater [m]. */
+    double
+           head_difference(double t) const;
+    double max_exit_gradient = 0;
   };
 } // namespace seepfail::fem
 
