@@ -47,6 +47,15 @@ def read_csv(path):
     return comments, header or [], rows
 
 
+def save(fig, out_dir, stem):
+    """Write <stem>.png atomically (temporary + rename); return its name."""
+    png = os.path.join(out_dir, stem + ".png")
+    fig.savefig(png + ".tmp.png", dpi=110)
+    os.replace(png + ".tmp.png", png)
+    plt.close(fig)
+    return os.path.basename(png)
+
+
 def column(rows, j):
     return [r[j] for r in rows if j < len(r)]
 
@@ -100,11 +109,7 @@ def plot_time_series(path, out_dir):
     stem = os.path.splitext(os.path.basename(path))[0]
     fig.suptitle(stem.replace("_", " "))
     fig.tight_layout()
-    png = os.path.join(out_dir, stem + ".png")
-    fig.savefig(png + ".tmp.png", dpi=110)
-    os.replace(png + ".tmp.png", png)
-    plt.close(fig)
-    return os.path.basename(png)
+    return save(fig, out_dir, stem)
 
 
 def plot_profiles(stem, paths, out_dir):
@@ -129,11 +134,7 @@ def plot_profiles(stem, paths, out_dir):
     ax.grid(alpha=0.3)
     ax.set_title(stem.replace("_", " "))
     fig.tight_layout()
-    png = os.path.join(out_dir, stem + ".png")
-    fig.savefig(png + ".tmp.png", dpi=110)
-    os.replace(png + ".tmp.png", png)
-    plt.close(fig)
-    return os.path.basename(png)
+    return save(fig, out_dir, stem)
 
 
 def plot_field(path, out_dir):
@@ -167,11 +168,7 @@ def plot_field(path, out_dir):
         ax.set_ylabel("y [m]")
         ax.set_title(pretty(name))
         fig.tight_layout()
-        png = os.path.join(out_dir, "map_" + name + ".png")
-        fig.savefig(png + ".tmp.png", dpi=110)
-        os.replace(png + ".tmp.png", png)
-        plt.close(fig)
-        written.append(os.path.basename(png))
+        written.append(save(fig, out_dir, "map_" + name))
     return written
 
 
