@@ -351,7 +351,7 @@ namespace
       }
     if (is_root(comm))
       std::cout << "seepfail: finished; results in " << output
-                << "/ (summary.json, CSV, VTU/PVD, HDF5/XDMF, PNG)\n";
+                << "/ (summary.json lists every file)\n";
     return 0;
   }
 } // namespace
