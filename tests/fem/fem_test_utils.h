@@ -30,6 +30,33 @@ namespace seepfail::fem::test_support
     return p;
   }
 
+  /**
+   * @brief Soil and boundaries of the issue's recharge benchmark box
+   *        (K_s = 0.35 m/h, porosity 0.30, theta_r = 0.01, alpha = 3.3 1/m,
+   *        n = 4.1; influx on `top`, water table 0.65 m on `right`), shared
+   *        by the tests that run it in 2D and 3D.
+   */
+  inline const std::string recharge_soil_and_boundaries = R"(
+    subsection Soil 1
+      set Physical groups = domain
+      set Saturated conductivity = 9.7e-5
+      set Porosity = 0.3
+      set Residual water content = 0.01
+      set Alpha = 3.3
+      set N = 4.1
+    end
+    subsection Boundary 1
+      set Physical groups = top
+      set Type = rainfall
+      set Flux = 0:4.1e-5
+    end
+    subsection Boundary 2
+      set Physical groups = right
+      set Type = reservoir
+      set Hydrograph = 0:0.65
+    end
+)";
+
   /** @brief A fresh scratch folder under the test's working directory. */
   inline std::filesystem::path
   scratch(const std::string &name)

@@ -15,29 +15,13 @@ using namespace seepfail::fem;
 
 namespace
 {
-  const char *recharge_case = R"(
+  const std::string recharge_case = R"(
     subsection Mesh
       set Upper corner = 3, 2
       set Subdivisions = 15, 10
     end
-    subsection Soil 1
-      set Physical groups = domain
-      set Saturated conductivity = 9.7e-5
-      set Porosity = 0.3
-      set Residual water content = 0.01
-      set Alpha = 3.3
-      set N = 4.1
-    end
-    subsection Boundary 1
-      set Physical groups = top
-      set Type = rainfall
-      set Flux = 0:4.1e-5
-    end
-    subsection Boundary 2
-      set Physical groups = right
-      set Type = reservoir
-      set Hydrograph = 0:0.65
-    end
+)" + test_support::recharge_soil_and_boundaries +
+                                    R"(
     subsection Time
       set Mode = transient
       set End time = 600

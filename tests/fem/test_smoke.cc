@@ -12,31 +12,15 @@ using namespace seepfail::fem;
 
 TEST(RichardsProblem3D, TransientRechargeRunsAndConservesWater)
 {
-  const auto         p = test_support::parse_case(R"(
+  const auto p = test_support::parse_case(R"(
     subsection Mesh
       set Dimension = 3
       set Lower corner = 0, 0, 0
       set Upper corner = 3, 1, 2
       set Subdivisions = 6, 2, 4
     end
-    subsection Soil 1
-      set Physical groups = domain
-      set Saturated conductivity = 9.7e-5
-      set Porosity = 0.3
-      set Residual water content = 0.01
-      set Alpha = 3.3
-      set N = 4.1
-    end
-    subsection Boundary 1
-      set Physical groups = top
-      set Type = rainfall
-      set Flux = 0:4.1e-5
-    end
-    subsection Boundary 2
-      set Physical groups = right
-      set Type = reservoir
-      set Hydrograph = 0:0.65
-    end
+)" + test_support::recharge_soil_and_boundaries +
+                                          R"(
     subsection Time
       set Mode = transient
       set End time = 720
