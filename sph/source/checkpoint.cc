@@ -93,7 +93,7 @@ namespace seepfail::sph
       using T = typename std::decay_t<decltype(array)>::value_type;
       std::uint64_t size;
       get(in, size, file);
-      if (size != n)
+      if (size != n && !(size == 0 && array.empty()))
         throw std::runtime_error("checkpoint '" + file.string() +
                                  "' is inconsistent");
       array.resize(size);

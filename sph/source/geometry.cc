@@ -125,6 +125,16 @@ namespace seepfail::sph
     std::vector<std::uint8_t> fill_phase(c.fills.size());
     for (std::size_t f = 0; f < c.fills.size(); ++f)
       fill_phase[f] = phase_index(c, c.fills[f].phase, "Fill");
+    // Soil lies on its own layer (P3 Fig. 2.5.1): a lattice point may hold a
+    // soil particle and a fluid particle that fills its pores.
+    const bool soil_case =
+      std::any_of(c.phases.begin(), c.phases.end(), [](const auto &ph) {
+        return ph.is_soil();
+      });
+    if (soil_case)
+      ps.enable_soil_fields();
+    std::map<std::array<long, 2>, Column> soil_columns;
+    std::vector<char>                     soil_wet; // per particle
     std::vector<std::uint8_t> pressure_phase(c.pressure_boundaries.size());
     for (std::size_t b = 0; b < c.pressure_boundaries.size(); ++b)
       pressure_phase[b] =
@@ -140,19 +150,46 @@ namespace seepfail::sph
               x[d] = origin[d] + (k[d] + 0.5) * dp;
             if (free_space(x))
               {
-                int phase = -1;
+                int phase = -1, soil = -1;
                 for (std::size_t f = 0; f < c.fills.size(); ++f)
                   if (in_fill<dim>(c.fills[f], x))
-                    phase = fill_phase[f];
+                    {
+                      if (c.phases[fill_phase[f]].is_soil())
+                        soil = fill_phase[f];
+                      else
+                        phase = fill_phase[f];
+                    }
+                // Pore fraction: the soil's n0, 1 outside soil.
+                const double n_pore = soil >= 0 ? c.phases[soil].porosity : 1.0;
+                if (soil >= 0)
+                  {
+                    const auto  &ph    = c.phases[soil];
+                    const double rho_b = (1.0 - ph.porosity) * ph.rho0;
+                    ps.add(x,
+                           ParticleKind::fluid,
+                           std::uint8_t(soil),
+                           rho_b * vol,
+                           rho_b,
+                           h);
+                    ps.porosity.back()     = ph.porosity;
+                    ps.permeability.back() = ph.permeability;
+                    soil_columns[{k[0], dim == 3 ? k[1] : 0}].points.push_back(
+                      {x[dim - 1], ps.size() - 1});
+                    soil_wet.resize(ps.size(), 0);
+                    soil_wet.back() = phase >= 0 && c.phases[phase].model ==
+                                                      PhaseModel::tait_water;
+                  }
                 if (phase < 0)
                   continue;
                 const double rho0 = c.phases[phase].rho0;
                 ps.add(x,
                        ParticleKind::fluid,
                        std::uint8_t(phase),
-                       rho0 * vol,
-                       rho0,
+                       n_pore * rho0 * vol,
+                       n_pore * rho0,
                        h);
+                if (soil_case)
+                  ps.porosity.back() = n_pore;
                 columns[{k[0], dim == 3 ? k[1] : 0}].points.push_back(
                   {x[dim - 1], ps.size() - 1});
                 continue;
@@ -164,13 +201,16 @@ namespace seepfail::sph
                                c.wall_boxes.end(),
                                [&](const Box &w) { return in_box<dim>(w, x); }))
                 {
-                  const double rho0 = c.phases[pressure_phase[b]].rho0;
+                  const double n_b  = c.pressure_boundaries[b].porosity;
+                  const double rho0 = n_b * c.phases[pressure_phase[b]].rho0;
                   ps.add(x,
                          ParticleKind::pressure,
                          pressure_phase[b],
                          rho0 * vol,
                          rho0,
                          h);
+                  if (soil_case)
+                    ps.porosity.back() = n_b;
                   in_pressure = true;
                   break;
                 }
@@ -297,8 +337,48 @@ namespace seepfail::sph
               else
                 p_gauge += 0.5 * (rho_prev + ph.rho0) * g * (z_prev - z);
               ps.rho[i] = ph.density(pb + p_gauge, pb);
-              rho_prev  = ph.rho0;
-              z_prev    = z;
+              if (soil_case)
+                ps.rho[i] *= ps.porosity[i]; // partial density n rho
+              rho_prev = ph.rho0;
+              z_prev   = z;
+            }
+        }
+    // Geostatic effective stress of the soil: sigma'_v = sum of the buoyant
+    // unit weight (1-n)(rho_s - rho_w) g below water, (1-n) rho_s g when dry,
+    // from the top of each soil column; sigma'_h = K0 sigma'_v with Jaky's
+    // K0 = 1 - sin(phi) (inside the Drucker-Prager cone for every phi).
+    if (c.numerics.hydrostatic_initialisation && g > 0)
+      for (auto &[key, col] : soil_columns)
+        {
+          auto &pts = col.points;
+          std::sort(pts.begin(), pts.end(), [](const auto &p, const auto &q) {
+            return p.first > q.first;
+          });
+          double sigma_v = 0, z_prev = 0, weight_prev = 0;
+          for (std::size_t q = 0; q < pts.size(); ++q)
+            {
+              const std::size_t i     = pts[q].second;
+              const auto       &ph    = c.phases[ps.phase[i]];
+              const double      z     = pts[q].first;
+              double            rho_w = 0;
+              if (soil_wet[i])
+                for (const auto &f : c.phases)
+                  if (f.model == PhaseModel::tait_water)
+                    {
+                      rho_w = f.rho0;
+                      break;
+                    }
+              const double weight = (1.0 - ph.porosity) * (ph.rho0 - rho_w) * g;
+              if (q == 0 || z_prev - z > 1.5 * dp)
+                sigma_v = 0.5 * dp * weight;
+              else
+                sigma_v += 0.5 * (weight_prev + weight) * (z_prev - z);
+              const double K0     = 1.0 - std::sin(std::atan(ph.soil.tan_phi));
+              Tensor3      s      = -K0 * sigma_v * Tensor3::Identity();
+              s(dim - 1, dim - 1) = -sigma_v;
+              ps.stress[i]        = s;
+              weight_prev         = weight;
+              z_prev              = z;
             }
         }
     for (std::size_t i = 0; i < ps.size(); ++i)
@@ -382,6 +462,7 @@ namespace seepfail::sph
         pbnd.reference_level = b.reference_level;
         pbnd.phase           = phase_index(c, b.phase, "Pressure boundaries");
         pbnd.density         = c.phases[pbnd.phase].rho0;
+        pbnd.porosity        = b.porosity;
         // The inflow face: the face of the box that lies on the domain.
         if (b.inflow)
           for (int d = 0; d < dim; ++d)

@@ -51,6 +51,8 @@ namespace seepfail::sph
       return scratch_u32;
     else if constexpr (std::is_same_v<T, std::uint8_t>)
       return scratch_u8;
+    else if constexpr (std::is_same_v<T, Tensor3>)
+      return scratch_tensor;
     else
       return scratch_kind;
   }
@@ -88,7 +90,9 @@ namespace seepfail::sph
       }
 
     particles.for_each_array([&](auto &array) {
-      using T   = typename std::decay_t<decltype(array)>::value_type;
+      using T = typename std::decay_t<decltype(array)>::value_type;
+      if (array.empty())
+        return; // soil arrays of a run without soil
       auto &tmp = scratch_for<T>();
       tmp.resize(n_particles);
       const T             *src = array.data();
@@ -113,7 +117,7 @@ namespace seepfail::sph
         4.0 +
       scratch_vec.capacity() * sizeof(Vec<dim>) +
       scratch_double.capacity() * 8.0 + scratch_u8.capacity() +
-      scratch_kind.capacity();
+      scratch_kind.capacity() + scratch_tensor.capacity() * sizeof(Tensor3);
     return b / double(n_particles);
   }
 

@@ -53,7 +53,18 @@ namespace seepfail::sph
     if (phase_table.empty() || phase_table.size() >= no_phase)
       throw std::invalid_argument("SPH: need between 1 and 254 phases");
     for (const auto &ph : phase_table)
-      sound_speed.push_back(ph.sound_speed());
+      {
+        sound_speed.push_back(ph.sound_speed());
+        soil_phase.push_back(ph.is_soil() ? 1 : 0);
+        soil_models.emplace_back(ph.is_soil() ? ph.soil : SoilParameters{});
+        has_soil = has_soil || ph.is_soil();
+      }
+    if (has_soil && prm.variable_smoothing_length)
+      throw std::invalid_argument(
+        "SPH: a variable smoothing length is not available with a soil "
+        "phase (h would follow the partial densities)");
+    if (has_soil && !ps.has_soil_fields())
+      ps.enable_soil_fields();
     // Bounding box of the domain and of every particle (walls may lie
     // outside the fluid domain).
     Vec<dim> lower = prm.domain_lower, upper = prm.domain_upper;
@@ -86,18 +97,59 @@ namespace seepfail::sph
     nbr_cap               = static_cast<std::uint32_t>(1.5 * expected) + 8;
 
     sort_particles();
-    if (prm.variable_smoothing_length)
-      continuity<true>(0.0);
-    else
-      continuity<false>(0.0);
+    continuity(0.0);
+    if (has_soil)
+      soil_porosity(true);
     update_pressure();
     wall_pressure();
-    if (prm.variable_smoothing_length)
-      interactions<true>();
-    else
-      interactions<false>();
+    if (has_soil)
+      soil_stress(0.0);
+    interactions();
     compute_time_step();
     reset_timings();
+  }
+
+  template <int dim>
+  void
+  Solver<dim>::continuity(const double step_dt)
+  {
+    if (has_soil)
+      continuity_pass<false, true>(step_dt);
+    else if (prm.variable_smoothing_length)
+      continuity_pass<true, false>(step_dt);
+    else
+      continuity_pass<false, false>(step_dt);
+  }
+
+  template <int dim>
+  void
+  Solver<dim>::interactions()
+  {
+    if (has_soil)
+      {
+        fluid_interactions<false, true>();
+        soil_interactions();
+      }
+    else if (prm.variable_smoothing_length)
+      fluid_interactions<true, false>();
+    else
+      fluid_interactions<false, false>();
+  }
+
+  template <int dim>
+  void
+  Solver<dim>::kick(const double half_dt)
+  {
+    if (has_soil)
+      {
+        kick_with_drag(half_dt);
+        return;
+      }
+    const std::size_t n = ps.size();
+#pragma omp parallel for schedule(static) if (n > parallel_threshold)
+    for (std::size_t i = 0; i < n; ++i)
+      if (ps.kind[i] == ParticleKind::fluid)
+        ps.v[i] += half_dt * ps.a[i];
   }
 
   template <int dim>
@@ -187,12 +239,19 @@ namespace seepfail::sph
             ps.kind[i]              = ParticleKind::fluid;
             ps.phase[i]             = b.phase;
             ps.rho[i] =
+              b.porosity *
               phase_table[b.phase].density(ps.p[i], prm.background_pressure);
             ps.a[i].setZero();
             inflow_mass[b.phase] += mass;
             ps.add(behind, ParticleKind::pressure, b.phase, mass, density, h);
             ps.v.back()  = velocity;
             ps.id.back() = next_id++;
+            if (has_soil)
+              {
+                ps.normal.back()   = b.inflow_normal;
+                ps.porosity.back() = b.porosity;
+                ps.porosity[i]     = b.porosity;
+              }
             break;
           }
       }
@@ -209,6 +268,16 @@ namespace seepfail::sph
     for (std::size_t i = 0; i < n; ++i)
       if (ps.kind[i] == ParticleKind::fluid)
         ps.p[i] = phase_table[ps.phase[i]].pressure(ps.rho[i], pb);
+    if (has_soil)
+      {
+        // Pore fluid: the equation of state of the true density
+        // rho / n; the soil's p (its pore pressure) is set by soil_stress().
+#pragma omp parallel for schedule(static) if (n > parallel_threshold)
+        for (std::size_t i = 0; i < n; ++i)
+          if (ps.kind[i] == ParticleKind::fluid && !soil_phase[ps.phase[i]])
+            ps.p[i] =
+              phase_table[ps.phase[i]].pressure(ps.rho[i] / ps.porosity[i], pb);
+      }
     if (prm.pressure_boundaries.empty())
       return;
     const double g = prm.gravity.norm();
@@ -245,7 +314,41 @@ namespace seepfail::sph
         grid.neighbour_ranges(grid.particle_cell(i), ranges);
         const auto     phase_i = ps.phase[i];
         const Vec<dim> xi      = ps.x[i];
-        double         num = 0, den = 0;
+        // Pore fluid: filter the true density rho/n (a Shepard sum of the
+        // partial density would smear the jump of n at the soil surface
+        // into a pressure jump through the equation of state).
+        const bool pore = has_soil && !soil_phase[phase_i];
+        // Pore water (n < 1) is not filtered: the filter moves density
+        // without moving particles, and water held by the drag of a low
+        // permeability cannot flow back to undo it, so each pass would
+        // leave a lasting pressure change (near walls, where the Shepard
+        // sum is one-sided).
+        if (pore && ps.porosity[i] < 1.0)
+          {
+            rho_new[i] = ps.rho[i];
+            continue;
+          }
+        double num = 0, den = 0;
+        if (pore)
+          {
+            for (std::size_t k = 0; k < ranges.size(); k += 2)
+              for (std::uint32_t j = ranges[k]; j < ranges[k + 1]; ++j)
+                {
+                  if (ps.kind[j] != ParticleKind::fluid ||
+                      ps.phase[j] != phase_i)
+                    continue;
+                  const double hij = 0.5 * (ps.h[i] + ps.h[j]);
+                  const double r2  = (xi - ps.x[j]).squaredNorm();
+                  if (r2 >= 4 * hij * hij)
+                    continue;
+                  const double vw =
+                    ps.m[j] / ps.rho[j] * K::value(std::sqrt(r2), hij);
+                  num += vw * ps.rho[j] / ps.porosity[j];
+                  den += vw;
+                }
+            rho_new[i] = den > 0 ? ps.porosity[i] * num / den : ps.rho[i];
+            continue;
+          }
         for (std::size_t k = 0; k < ranges.size(); k += 2)
           for (std::uint32_t j = ranges[k]; j < ranges[k + 1]; ++j)
             {
@@ -265,9 +368,9 @@ namespace seepfail::sph
   }
 
   template <int dim>
-  template <bool variable_h>
+  template <bool variable_h, bool with_soil>
   void
-  Solver<dim>::continuity(const double step_dt)
+  Solver<dim>::continuity_pass(const double step_dt)
   {
     // P3 eq. 2.3.6 in volume form, d rho_i/dt = rho_i sum_j V_j v_ij .
     // grad_i W_ij, over all neighbours (other phases through their volume,
@@ -307,6 +410,11 @@ namespace seepfail::sph
         const Vec<dim> vi  = ps.v[i];
         const double   hi  = ps.h[i];
         double         sum = 0;
+        // Superposed layers (P3 Fig. 2.5.1): soil and pore fluid each obey
+        // their own continuity; the list keeps the other layer's pairs for
+        // the interaction terms.
+        [[maybe_unused]] const std::uint8_t soil_i =
+          with_soil ? soil_phase[ps.phase[i]] : 0;
         for (std::size_t k = 0; k < ranges.size(); k += 2)
           for (std::uint32_t j = ranges[k]; j < ranges[k + 1]; ++j)
             {
@@ -322,6 +430,10 @@ namespace seepfail::sph
               ++count;
               if (r2 >= 4.0 * hij * hij || r2 < 1e-24 * hij * hij)
                 continue;
+              if constexpr (with_soil)
+                if (ps.kind[j] == ParticleKind::fluid &&
+                    soil_phase[ps.phase[j]] != soil_i)
+                  continue;
               const double r = std::sqrt(r2);
               double       F;
               if constexpr (variable_h)
@@ -401,6 +513,8 @@ namespace seepfail::sph
             {
               if (ps.kind[j] != ParticleKind::fluid)
                 continue;
+              if (has_soil && soil_phase[ps.phase[j]])
+                continue; // the soil sees walls through its stress
               const double   hij = 0.5 * (ps.h[i] + ps.h[j]);
               const Vec<dim> r   = xi - ps.x[j];
               const double   r2  = r.squaredNorm();
@@ -409,7 +523,12 @@ namespace seepfail::sph
               const double w = K::value(std::sqrt(r2), hij);
               sw += w;
               spw += ps.p[j] * w;
-              srw += ps.rho[j] * w * r;
+              // The hydrostatic term weighs the pore fluid by its true
+              // density rho / n.
+              if (has_soil)
+                srw += ps.rho[j] / ps.porosity[j] * w * r;
+              else
+                srw += ps.rho[j] * w * r;
               svw += w * ps.v[j];
             }
         if (!is_wall)
@@ -430,9 +549,9 @@ namespace seepfail::sph
   }
 
   template <int dim>
-  template <bool variable_h>
+  template <bool variable_h, bool with_soil>
   void
-  Solver<dim>::interactions()
+  Solver<dim>::fluid_interactions()
   {
     using K                       = CubicSplineKernel<dim>;
     const std::size_t n           = ps.size();
@@ -459,6 +578,7 @@ namespace seepfail::sph
     const double        *DEP    = ps.depth.data();
     const std::uint8_t  *PH     = ps.phase.data();
     const ParticleKind  *KIND   = ps.kind.data();
+    const double        *POR    = ps.porosity.data();
     const std::uint32_t *NBR    = nbr.data();
     const std::uint32_t *NCOUNT = nbr_count.data();
     const std::size_t    cap    = nbr_cap;
@@ -484,21 +604,23 @@ namespace seepfail::sph
             XS[i].setZero();
             continue;
           }
-        typename CellGrid<dim>::Ranges ranges;
-        grid.neighbour_ranges(grid.particle_cell(i), ranges);
-        const Vec<dim>     xi          = X[i];
-        const Vec<dim>     vi          = V[i];
-        const double       rhoi        = RHO[i];
-        const double       pi          = P[i];
-        const double       hi          = H[i];
-        const std::uint8_t phi         = PH[i];
-        const double       mui         = mu[phi];
-        const double       ci          = cs[phi];
-        const double       cohi        = coh[phi];
-        const double       inv_rhoi    = 1.0 / rhoi;
-        Vec<dim>           acc         = Vec<dim>::Zero();
-        Vec<dim>           xsph        = Vec<dim>::Zero();
-        unsigned long      local_pairs = 0;
+        if constexpr (with_soil)
+          if (soil_phase[PH[i]])
+            continue; // soil_interactions()
+        const Vec<dim>                xi          = X[i];
+        const Vec<dim>                vi          = V[i];
+        const double                  rhoi        = RHO[i];
+        const double                  pi          = P[i];
+        const double                  hi          = H[i];
+        const std::uint8_t            phi         = PH[i];
+        const double                  mui         = mu[phi];
+        const double                  ci          = cs[phi];
+        const double                  cohi        = coh[phi];
+        const double                  inv_rhoi    = 1.0 / rhoi;
+        [[maybe_unused]] const double n_i         = with_soil ? POR[i] : 1.0;
+        Vec<dim>                      acc         = Vec<dim>::Zero();
+        Vec<dim>                      xsph        = Vec<dim>::Zero();
+        unsigned long                 local_pairs = 0;
 
         const std::uint32_t *list  = NBR + i * cap;
         const std::uint32_t  count = NCOUNT[i];
@@ -528,15 +650,23 @@ namespace seepfail::sph
 
             if (KIND[j] == ParticleKind::fluid)
               {
+                if constexpr (with_soil)
+                  if (soil_phase[PH[j]])
+                    continue; // drag in kick_with_drag()
                 const Vec<dim> vij   = vi - V[j];
                 const double   vdotr = vij.dot(rij);
                 const double   rhoj  = RHO[j];
                 const double   mj    = M[j];
                 // Pressure, P3 eq. 2.3.14 (or its multiphase form).
-                const double cp =
+                double cp =
                   multiphase
                     ? mj * (pi + P[j]) * inv_rhoi / rhoj
                     : mj * (pi * inv_rhoi * inv_rhoi + P[j] / (rhoj * rhoj));
+                // Pore fluid of partial density n rho_w: -(n/rho_bar) grad p
+                // = -grad p / rho_w (the fluid's share -n grad p of the
+                // mixture's pore-pressure gradient).
+                if constexpr (with_soil)
+                  cp *= n_i;
                 acc -= cp * grad;
                 if (laminar)
                   acc += ViscosityMorris1997::factor(mj,
@@ -571,7 +701,10 @@ namespace seepfail::sph
                 const double   VB = M[j] / RHO[j];
                 const Vec<dim> nB = N[j];
                 const double   pB = P[j];
-                acc -= VB * (pi + pB) * inv_rhoi * grad;
+                if constexpr (with_soil)
+                  acc -= VB * (pi + pB) * n_i * inv_rhoi * grad;
+                else
+                  acc -= VB * (pi + pB) * inv_rhoi * grad;
                 if (KIND[j] != ParticleKind::wall)
                   continue;
                 const double   d_a  = std::max(rij.dot(nB) - DEP[j], d_min);
@@ -615,7 +748,10 @@ namespace seepfail::sph
           continue;
         const auto  &ph  = phase_table[ps.phase[i]];
         const double hi  = ps.h[i];
-        const double c   = sound_speed[ps.phase[i]] + ps.v[i].norm();
+        const double c0  = has_soil && soil_phase[ps.phase[i]]
+                             ? soil_wave_speed[i]
+                             : sound_speed[ps.phase[i]];
+        const double c   = c0 + ps.v[i].norm();
         double       lim = prm.cfl * hi / c;
         const double an  = ps.a[i].norm();
         if (an > 0)
@@ -698,15 +834,28 @@ namespace seepfail::sph
     const double half    = 0.5 * dt;
     const double step_dt = dt;
     // Half kick and drift.
-#pragma omp parallel for schedule(static) if (n > parallel_threshold)
-    for (std::size_t i = 0; i < n; ++i)
+    if (has_soil)
       {
-        if (ps.kind[i] == ParticleKind::pressure)
-          ps.x[i] += step_dt * ps.v[i]; // inflow layers (v = 0 if closed)
-        if (ps.kind[i] != ParticleKind::fluid)
-          continue;
-        ps.v[i] += half * ps.a[i];
-        ps.x[i] += step_dt * (ps.v[i] + ps.v_xsph[i]);
+        // The drag relaxation reads the neighbours' velocities: its own
+        // pass before the drift.
+        kick(half);
+#pragma omp parallel for schedule(static) if (n > parallel_threshold)
+        for (std::size_t i = 0; i < n; ++i)
+          if (ps.kind[i] != ParticleKind::wall)
+            ps.x[i] += step_dt * (ps.v[i] + ps.v_xsph[i]);
+      }
+    else
+      {
+#pragma omp parallel for schedule(static) if (n > parallel_threshold)
+        for (std::size_t i = 0; i < n; ++i)
+          {
+            if (ps.kind[i] == ParticleKind::pressure)
+              ps.x[i] += step_dt * ps.v[i]; // inflow layers (v = 0 if closed)
+            if (ps.kind[i] != ParticleKind::fluid)
+              continue;
+            ps.v[i] += half * ps.a[i];
+            ps.x[i] += step_dt * (ps.v[i] + ps.v_xsph[i]);
+          }
       }
     t += step_dt;
     ++steps;
@@ -716,10 +865,7 @@ namespace seepfail::sph
     const double t1 = now();
     sort_particles();
     const double t2 = now();
-    if (prm.variable_smoothing_length)
-      continuity<true>(step_dt);
-    else
-      continuity<false>(step_dt);
+    continuity(step_dt);
     if (prm.density_model ==
           DensityModel::continuity_with_phase_normalisation &&
         prm.normalisation_interval > 0 &&
@@ -735,18 +881,19 @@ namespace seepfail::sph
               ps.h0[i] *
               std::pow(phase_table[ps.phase[i]].rho0 / ps.rho[i], 1.0 / dim);
       }
+    if (has_soil && prm.stress_filter_interval > 0 &&
+        steps % prm.stress_filter_interval == 0)
+      smooth_soil_stress();
+    if (has_soil)
+      soil_porosity(false);
     update_pressure();
     wall_pressure();
+    if (has_soil)
+      soil_stress(step_dt);
     const double t3 = now();
-    if (prm.variable_smoothing_length)
-      interactions<true>();
-    else
-      interactions<false>();
+    interactions();
     const double t4 = now();
-#pragma omp parallel for schedule(static) if (n > parallel_threshold)
-    for (std::size_t i = 0; i < n; ++i)
-      if (ps.kind[i] == ParticleKind::fluid)
-        ps.v[i] += half * ps.a[i];
+    kick(half);
     check_state("the force evaluation");
     compute_time_step();
     if (!(dt >= prm.min_time_step))
@@ -816,9 +963,15 @@ namespace seepfail::sph
         const double v2 = ps.v[i].squaredNorm();
         d.kinetic_energy += 0.5 * ps.m[i] * v2;
         d.max_speed = std::max(d.max_speed, std::sqrt(v2));
+        // Soil and pore fluid carry partial densities: compare the soil
+        // with (1 - n0) rho_s and the fluid's rho / n with rho0.
+        double rho_ref = phase_table[k].rho0, rho = ps.rho[i];
+        if (has_soil && soil_phase[k])
+          rho_ref *= 1.0 - phase_table[k].porosity;
+        else if (has_soil)
+          rho /= ps.porosity[i];
         d.max_density_error =
-          std::max(d.max_density_error,
-                   std::abs(ps.rho[i] / phase_table[k].rho0 - 1.0));
+          std::max(d.max_density_error, std::abs(rho / rho_ref - 1.0));
       }
     return d;
   }

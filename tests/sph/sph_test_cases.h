@@ -41,6 +41,21 @@ namespace seepfail::sph::testing
     return p;
   }
 
+  /** Soil of the seed (P3 2.4): n0 0.4, Drucker-Prager defaults; grain
+   *  density G_s rho_w, hydraulic conductivity k [m/s]. */
+  inline PhaseProperties
+  soil(double k, double Gs = 2.65, double n0 = 0.4)
+  {
+    PhaseProperties p;
+    p.name         = "soil";
+    p.model        = PhaseModel::soil;
+    p.rho0         = Gs * 1000.0;
+    p.porosity     = n0;
+    p.permeability = k;
+    p.viscosity    = 0.0;
+    return p;
+  }
+
   /** Open tank [0, L] x [0, H] with walls of the needed layers. */
   inline void
   add_tank_2d(CaseDescription &c, double L, double H)

@@ -57,6 +57,9 @@ namespace seepfail::sph
     /** @brief Whether fluid may enter through the layer (false: a closed
      *         layer of fixed particles that only imposes the pressure). */
     bool inflow = true;
+    /** @brief Pore fraction of the layer [-]: the porosity of the soil it
+     *  feeds (1: free fluid). */
+    double porosity = 1.0;
   };
 
   /** @brief Numerical options (see SolverParameters for the meaning). */

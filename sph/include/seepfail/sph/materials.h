@@ -12,6 +12,8 @@
 #ifndef SEEPFAIL_SPH_MATERIALS_H
 #define SEEPFAIL_SPH_MATERIALS_H
 
+#include <seepfail/sph/soil_model.h>
+
 #include <cmath>
 #include <cstdint>
 #include <string>
@@ -22,7 +24,10 @@ namespace seepfail::sph
   enum class PhaseModel : std::uint8_t
   {
     tait_water, ///< TaitWater, P3 eq. 2.4.3
-    ideal_gas   ///< GasLaw, P3 eqs. 2.4.1-2.4.2
+    ideal_gas,  ///< GasLaw, P3 eqs. 2.4.1-2.4.2
+    /** Soil skeleton on its own layer (P3 2.5, Fig. 2.5.1): effective
+     *  stress from DruckerPragerSoil instead of an equation of state. */
+    soil
   };
 
   /**
@@ -112,6 +117,22 @@ namespace seepfail::sph
     double      reference_pressure = 1.0e5;  ///< gas p0 [Pa] (ideal gas only)
     double      viscosity          = 1.0e-3; ///< dynamic viscosity mu [Pa s]
     double      cohesion           = 0.0;    ///< Nugent-Posch a [Pa m^6/kg^2]
+    /** @name Soil phase only (model soil)
+     *  For a soil phase rho0 is the grain density \f$ \rho_s = G_s\rho_w
+     *  \f$; a soil particle carries the partial (dry bulk) density
+     *  \f$ \bar\rho_s = (1-n)\rho_s \f$ of the mixture it represents. */
+    ///@{
+    SoilParameters soil{};                ///< skeleton (P3 2.4.4-2.4.7)
+    double         porosity     = 0.4;    ///< initial porosity n0 [-] (P3 2.4)
+    double         permeability = 8.5e-5; ///< hydraulic conductivity k [m/s]
+    ///@}
+
+    /** @brief Whether this phase is a soil skeleton. */
+    bool
+    is_soil() const
+    {
+      return model == PhaseModel::soil;
+    }
 
     /** @brief Pressure [Pa] at density @p rho for background @p pb. */
     double
@@ -119,6 +140,8 @@ namespace seepfail::sph
     {
       if (model == PhaseModel::tait_water)
         return TaitWater{rho0, c0, gamma, pb}.pressure(rho);
+      if (model == PhaseModel::soil)
+        return pb; // the skeleton carries a stress, not a pressure
       return GasLaw{rho0, gamma, reference_pressure, pb}.pressure(rho);
     }
     /** @brief Density [kg/m^3] at pressure @p p for background @p pb. */
@@ -127,6 +150,8 @@ namespace seepfail::sph
     {
       if (model == PhaseModel::tait_water)
         return TaitWater{rho0, c0, gamma, pb}.density(p);
+      if (model == PhaseModel::soil)
+        return (1.0 - porosity) * rho0; // partial density at n0
       return GasLaw{rho0, gamma, reference_pressure, pb}.density(p);
     }
     /** @brief Reference speed of sound [m/s] used in the CFL limit and the
@@ -136,6 +161,11 @@ namespace seepfail::sph
     {
       if (model == PhaseModel::tait_water)
         return c0;
+      if (model == PhaseModel::soil)
+        // P-wave speed at the reference pressure; the solver uses the
+        // particle's own (pressure-dependent) speed.
+        return DruckerPragerSoil(soil).wave_speed(soil.p0,
+                                                  (1.0 - porosity) * rho0);
       return GasLaw{rho0, gamma, reference_pressure, 0.0}.sound_speed();
     }
   };

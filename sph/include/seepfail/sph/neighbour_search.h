@@ -143,6 +143,7 @@ namespace seepfail::sph
     std::vector<std::uint32_t> scratch_u32;
     std::vector<std::uint8_t>  scratch_u8;
     std::vector<ParticleKind>  scratch_kind;
+    std::vector<Tensor3>       scratch_tensor;
 
     template <typename T>
     std::vector<T> &

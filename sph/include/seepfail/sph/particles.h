@@ -5,6 +5,8 @@
 #ifndef SEEPFAIL_SPH_PARTICLES_H
 #define SEEPFAIL_SPH_PARTICLES_H
 
+#include <seepfail/sph/soil_model.h>
+
 #include <Eigen/Core>
 
 #include <cstdint>
@@ -19,7 +21,11 @@ namespace seepfail::sph
   /** @brief What a particle is, independent of its phase. */
   enum class ParticleKind : std::uint8_t
   {
-    fluid    = 0, ///< moves, carries a phase (water, air; soil later)
+    /** Moves, carries a phase: water, air, or soil.  Soil is a phase (its
+     *  PhaseProperties say PhaseModel::soil), not a kind, so that the
+     *  kicks, drift, checks, per-phase mass and output treat it like any
+     *  moving particle; the pair loops tell the layers apart by phase. */
+    fluid    = 0,
     wall     = 1, ///< fixed dummy particle (P3 2.7)
     pressure = 2  ///< fixed particle of an open pressure boundary
   };
@@ -33,8 +39,10 @@ namespace seepfail::sph
    * Every array has size(); the solver reorders all of them together by
    * cell (resort()).  Walls keep the normal towards the fluid and their depth
    * behind the wall surface for the Morris/Takeda extrapolation (P3 2.7.1).
-   * Later phases (soil: stress, porosity) add arrays here; everything that
-   * has to move with a particle must be listed in for_each_array().
+   * Everything that has to move with a particle must be listed in
+   * for_each_array().  The soil arrays (stress, porosity, permeability) are
+   * empty unless enable_soil_fields() was called (a case with a soil
+   * phase), so that water and air runs neither store nor sort them.
    */
   template <int dim>
   struct ParticleSet
@@ -54,6 +62,32 @@ namespace seepfail::sph
     std::vector<std::uint32_t> id;     ///< permanent particle number
     std::vector<std::uint8_t>  phase;  ///< index into the phase table
     std::vector<ParticleKind>  kind;   ///< fluid, wall, pressure
+    /** Soil: effective stress \f$ \sigma' \f$ (tension positive, full 3x3
+     *  also in 2D) [Pa]; others zero. */
+    std::vector<Tensor3> stress;
+    /** Soil: porosity n [-]; fluid: the volume fraction n of the pores it
+     *  fills (1 outside soil), so that its density is the partial density
+     *  \f$ n\rho_w \f$ (P3 Fig. 2.5.1); walls: 1. */
+    std::vector<double> porosity;
+    /** Soil: hydraulic conductivity k [m/s] (P3 eq. 2.5.1); others 0. */
+    std::vector<double> permeability;
+
+    /** @brief Whether the soil arrays are in use. */
+    bool
+    has_soil_fields() const
+    {
+      return soil_enabled;
+    }
+
+    /** @brief Size the soil arrays (stress 0, porosity 1, k 0). */
+    void
+    enable_soil_fields()
+    {
+      soil_enabled = true;
+      stress.resize(size(), Tensor3::Zero());
+      porosity.resize(size(), 1.0);
+      permeability.resize(size(), 0.0);
+    }
 
     /** @brief Number of particles. */
     std::size_t
@@ -82,6 +116,9 @@ namespace seepfail::sph
       f(id);
       f(phase);
       f(kind);
+      f(stress);
+      f(porosity);
+      f(permeability);
     }
 
     /** @brief Append one particle at rest. */
@@ -108,6 +145,12 @@ namespace seepfail::sph
       id.push_back(static_cast<std::uint32_t>(id.size()));
       phase.push_back(particle_phase);
       kind.push_back(particle_kind);
+      if (soil_enabled)
+        {
+          stress.push_back(Tensor3::Zero());
+          porosity.push_back(1.0);
+          permeability.push_back(0.0);
+        }
     }
 
     /** @brief Bytes held per particle by the arrays (capacity). */
@@ -124,9 +167,14 @@ namespace seepfail::sph
         (rho.capacity() + drho.capacity() + p.capacity() + m.capacity() +
          h.capacity() + h0.capacity() + depth.capacity()) *
           sizeof(double) +
-        id.capacity() * 4 + phase.capacity() + kind.capacity();
+        id.capacity() * 4 + phase.capacity() + kind.capacity() +
+        stress.capacity() * sizeof(Tensor3) +
+        (porosity.capacity() + permeability.capacity()) * sizeof(double);
       return b / n;
     }
+
+    /** True once enable_soil_fields() was called (add() extends them). */
+    bool soil_enabled = false;
   };
 } // namespace seepfail::sph
 

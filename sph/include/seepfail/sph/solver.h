@@ -64,6 +64,10 @@ namespace seepfail::sph
     double       reference_level = 0.0; ///< height of the table pressure [m]
     double       density = 1000.0;      ///< fluid density for the head [kg/m^3]
     std::uint8_t phase   = 0;           ///< phase of the fluid let in
+    /** Volume fraction of the layer open to the fluid [-]: the porosity of
+     *  the soil it feeds (1: free fluid).  Layer particles carry the partial
+     *  density n rho (P3 Fig. 2.5.1); soil sees the layer as a wall. */
+    double porosity = 1.0;
     /** Unit normal of the face through which fluid enters the domain
      *  (zero: a closed layer of fixed particles).  The layer particles move
      *  with the normal part of the neighbouring fluid velocity (inflow only);
@@ -93,15 +97,21 @@ namespace seepfail::sph
     WallCondition    wall_condition         = WallCondition::no_slip;
     double           beta_max               = 2.0; ///< P3 eq. 2.7.2 [-]
     ArtificialViscosityMonaghan1983 artificial_viscosity{};
-    double xsph_epsilon              = 0.0;   ///< XSPH epsilon [-], 0 = off
-    bool   variable_smoothing_length = false; ///< P3 eq. 2.9.1
-    bool   laminar_viscosity         = true;  ///< Morris term on/off
-    double cfl                 = 0.25;  ///< P3 eq. 2.6.2 acoustic coefficient
-    double force_coefficient   = 0.25;  ///< P3 eq. 2.6.2 acceleration coeff.
-    double viscous_coefficient = 0.125; ///< viscous diffusion limit coeff.
-    double max_time_step       = 1.0;   ///< [s]
-    double min_time_step       = 1e-12; ///< smaller stops the run [s]
-    bool   clamp_wall_pressure = true;  ///< wall p >= background
+    /** Artificial viscosity between soil particles with the soil's P-wave
+     *  speed (Bui et al. 2008 used alpha = 0.1, beta = 0 against the stress
+     *  noise of SPH soil), and against walls. */
+    ArtificialViscosityMonaghan1983 soil_artificial_viscosity{0.1, 0.0};
+    /** Steps between Shepard averages of the soil stress (0: never). */
+    unsigned int stress_filter_interval    = 0;
+    double       xsph_epsilon              = 0.0; ///< XSPH epsilon [-], 0 = off
+    bool         variable_smoothing_length = false; ///< P3 eq. 2.9.1
+    bool         laminar_viscosity         = true;  ///< Morris term on/off
+    double       cfl = 0.25; ///< P3 eq. 2.6.2 acoustic coefficient
+    double       force_coefficient = 0.25; ///< P3 eq. 2.6.2 acceleration coeff.
+    double viscous_coefficient     = 0.125; ///< viscous diffusion limit coeff.
+    double max_time_step           = 1.0;   ///< [s]
+    double min_time_step           = 1e-12; ///< smaller stops the run [s]
+    bool   clamp_wall_pressure     = true;  ///< wall p >= background
     /** Neighbour cells per kernel support (1: cells of 2h, 27 in 3D; 2:
      *  cells of h, 125 in 3D, fewer candidate pairs). */
     unsigned int                       cells_per_support = 2;
@@ -251,18 +261,49 @@ namespace seepfail::sph
     sort_particles();
     void
     update_pressure();
-    template <bool variable_h>
     void
     continuity(double step_dt);
+    template <bool variable_h, bool with_soil>
+    void
+    continuity_pass(double step_dt);
     void
     normalise_density();
     void
     wall_pressure();
-    template <bool variable_h>
     void
     interactions();
+    template <bool variable_h, bool with_soil>
+    void
+    fluid_interactions();
     void
     compute_time_step();
+    void
+    kick(double half_dt);
+
+    /** @name Soil layer (soil_coupling.cc, P3 2.4-2.5)
+     *  Run only when the phase table has a soil phase. */
+    ///@{
+    /** Porosity of the soil from its partial density; the pore fraction n
+     *  that every fluid particle fills, interpolated from the soil.  With
+     *  @p initial the fluid masses and densities are set to it. */
+    void
+    soil_porosity(bool initial);
+    /** Velocity gradient, Drucker-Prager stress update over @p step_dt,
+     *  pore pressure at the soil particles, soil wave speeds. */
+    void
+    soil_stress(double step_dt);
+    /** Accelerations of the soil particles (effective stress, pore
+     *  pressure, walls, artificial viscosity; the drag is in the kick). */
+    void
+    soil_interactions();
+    /** Shepard average of the soil stress (every stress_filter_interval
+     *  steps) against the saw-tooth zero-energy mode. */
+    void
+    smooth_soil_stress();
+    /** Half kick with the soil-water drag relaxed exactly. */
+    void
+    kick_with_drag(double half_dt);
+    ///@}
     void
     check_state(const char *stage) const;
     void
@@ -272,23 +313,29 @@ namespace seepfail::sph
     [[noreturn]] void
     fail(const std::string &what, std::size_t particle) const;
 
-    SolverParameters<dim>        prm;
-    std::vector<PhaseProperties> phase_table;
-    ParticleSet<dim>             ps;
-    CellGrid<dim>                grid;
-    std::vector<double>          sound_speed; ///< per phase [m/s]
-    std::vector<std::uint32_t>   nbr;       ///< pair list, nbr_cap per particle
-    std::vector<std::uint32_t>   nbr_count; ///< pairs listed per particle
-    std::uint32_t                nbr_cap = 0;  ///< slots per particle
-    std::uint32_t                next_id = 0;  ///< id of the next new particle
-    std::vector<double>          inflow_mass;  ///< mass let in per phase [kg]
-    std::vector<std::uint32_t>   fluid_before; ///< fluid prefix count
-    double                       t     = 0;
-    double                       dt    = 0;
-    unsigned long                steps = 0;
-    double                       h_max = 0;
-    StepTimings                  timing;
-    mutable std::vector<double>  thread_scratch;
+    SolverParameters<dim>          prm;
+    std::vector<PhaseProperties>   phase_table;
+    ParticleSet<dim>               ps;
+    CellGrid<dim>                  grid;
+    std::vector<double>            sound_speed; ///< per phase [m/s]
+    std::vector<std::uint32_t>     nbr; ///< pair list, nbr_cap per particle
+    std::vector<std::uint32_t>     nbr_count;   ///< pairs listed per particle
+    std::uint32_t                  nbr_cap = 0; ///< slots per particle
+    std::uint32_t                  next_id = 0; ///< id of the next new particle
+    std::vector<double>            inflow_mass; ///< mass let in per phase [kg]
+    std::vector<std::uint32_t>     fluid_before; ///< fluid prefix count
+    double                         t     = 0;
+    double                         dt    = 0;
+    unsigned long                  steps = 0;
+    double                         h_max = 0;
+    StepTimings                    timing;
+    mutable std::vector<double>    thread_scratch;
+    bool                           has_soil = false; ///< a soil phase exists
+    std::vector<std::uint8_t>      soil_phase;       ///< per phase: 1 if soil
+    std::vector<DruckerPragerSoil> soil_models; ///< per phase (soil only used)
+    std::vector<double>            soil_wave_speed; ///< per particle [m/s]
+    std::vector<Vec<dim>>          kick_scratch;    ///< new velocities [m/s]
+    std::vector<Tensor3>           stress_scratch;  ///< filtered stress [Pa]
   };
 } // namespace seepfail::sph
 

@@ -1,0 +1,435 @@
+// The soil layer of the SPH solver (P3 2.4-2.5, Fig. 2.5.1): porosity,
+// effective stress, forces on the soil, and the soil-water drag integrated
+// exactly over the kicks.
+//
+// Mixture equations per unit mixture volume (Biot 1941; Prevost 1979, the
+// seed's mixture theory of P3 2.5), soil partial density rho_bar_s =
+// (1-n) rho_s, pore water rho_bar_w = n rho_w:
+//   rho_bar_s dv_s/dt = div sigma' - (1-n) grad p + rho_bar_s g + f
+//   rho_bar_w dv_w/dt =            -  n    grad p + rho_bar_w g - f
+//   f = n^2 rho_w g / k (v_w - v_s)                    (P3 eqs. 2.5.1-2.5.2)
+// so that the soil feels -grad p / rho_s and the water -grad p / rho_w; the
+// two sum to the total stress sigma' - p I of the mixture.  The steady water
+// equation is Darcy's law n (v_w - v_s) = k (-grad p / (rho_w g) + g/|g|).
+#include <seepfail/sph/drag.h>
+#include <seepfail/sph/kernel.h>
+#include <seepfail/sph/solver.h>
+
+#include <algorithm>
+#include <cmath>
+
+namespace seepfail::sph
+{
+  namespace
+  {
+    constexpr std::size_t parallel_threshold = 8192;
+
+    /** A fluid particle counts as fully inside the soil when the soil's
+     *  kernel coverage is at least this fraction of the fluid layer's own:
+     *  lattice ripples of the kernel sums then do not reach the stiff
+     *  equation of state of the pore water. */
+    constexpr double full_coverage = 0.9;
+
+    /** Porosities are kept in [n_min, 1]: a crushed soil still has pores. */
+    constexpr double n_min = 0.02;
+  } // namespace
+
+  template <int dim>
+  void
+  Solver<dim>::soil_porosity(const bool initial)
+  {
+    using K               = CubicSplineKernel<dim>;
+    const std::size_t n   = ps.size();
+    const double      h0  = prm.h_factor * prm.dp;
+    const double      w0  = K::value(0.0, h0);
+    const std::size_t cap = nbr_cap;
+    // Soil: n = 1 - rho_bar_s / rho_s from its own continuity.
+#pragma omp parallel for schedule(static) if (n > parallel_threshold)
+    for (std::size_t i = 0; i < n; ++i)
+      if (ps.kind[i] == ParticleKind::fluid && soil_phase[ps.phase[i]])
+        {
+          const auto &ph = phase_table[ps.phase[i]];
+          ps.porosity[i] =
+            std::clamp(1.0 - ps.rho[i] / ph.rho0, n_min, 1.0 - 1e-6);
+          if (initial && ps.permeability[i] <= 0)
+            ps.permeability[i] = ph.permeability;
+        }
+        // Pore fluid: n = 1 - chi * (Shepard solidity of the soil neighbours),
+        // chi = min(1, soil coverage / (0.9 fluid coverage)); P3 eq. 2.1.5 with
+        // a Shepard denominator, so that a uniform soil gives exactly its n.
+#pragma omp parallel for schedule(static) if (n > parallel_threshold)
+    for (std::size_t i = 0; i < n; ++i)
+      {
+        if (ps.kind[i] != ParticleKind::fluid || soil_phase[ps.phase[i]])
+          continue;
+        const std::uint32_t *list = nbr.data() + i * cap;
+        const Vec<dim>       xi   = ps.x[i];
+        double s_soil = 0, solid = 0, s_fluid = ps.m[i] / ps.rho[i] * w0;
+        for (std::uint32_t q = 0; q < nbr_count[i]; ++q)
+          {
+            const std::uint32_t j = list[q];
+            if (ps.kind[j] != ParticleKind::fluid)
+              continue;
+            const double r2 = (xi - ps.x[j]).squaredNorm();
+            if (r2 >= 4.0 * h0 * h0)
+              continue;
+            const double vw = ps.m[j] / ps.rho[j] * K::value(std::sqrt(r2), h0);
+            if (soil_phase[ps.phase[j]])
+              {
+                s_soil += vw;
+                solid += vw * (1.0 - ps.porosity[j]);
+              }
+            else
+              s_fluid += vw;
+          }
+        double n_i = 1.0;
+        if (s_soil > 0)
+          {
+            const double chi =
+              std::min(1.0, s_soil / (full_coverage * s_fluid));
+            n_i = std::max(n_min, 1.0 - chi * solid / s_soil);
+          }
+        if (initial)
+          {
+            // Adopt the interpolated fraction: same true density, partial
+            // mass and density scaled to it.
+            const double scale = n_i / ps.porosity[i];
+            ps.rho[i] *= scale;
+            ps.m[i] *= scale;
+          }
+        ps.porosity[i] = n_i;
+      }
+    if (initial)
+      for (std::size_t i = 0; i < n; ++i)
+        if (ps.kind[i] == ParticleKind::pressure &&
+            ps.normal[i].squaredNorm() == 0)
+          if (const Vec<dim> *nn = inflow_normal_of(i))
+            ps.normal[i] = *nn; // the soil sees the layer as a wall
+  }
+
+  template <int dim>
+  void
+  Solver<dim>::soil_stress(const double step_dt)
+  {
+    // Velocity gradient L_i = sum_j V_j (v_j - v_i) (x) grad_i W_ij over the
+    // soil layer (P3 eqs. 2.3.21-2.3.22), walls at rest and friction-free
+    // (only the normal part of the relative velocity, with the Morris /
+    // Takeda extrapolation of P3 eqs. 2.7.1-2.7.2); then the Jaumann
+    // Drucker-Prager update of P3 2.4.4-2.4.7.  The pore pressure at a soil
+    // particle is the Shepard interpolation of the fluid and wall pressures
+    // (P3 eq. 2.1.5, "substituted into Eq. (2.1.5)" of P3 2.5).
+    using K                = CubicSplineKernel<dim>;
+    const std::size_t n    = ps.size();
+    const double      h0   = prm.h_factor * prm.dp;
+    const double      a0   = K::alpha(1.0 / h0);
+    const std::size_t cap  = nbr_cap;
+    const double      pb   = prm.background_pressure;
+    const double      dmin = 0.05 * prm.dp;
+    soil_wave_speed.resize(n);
+#pragma omp parallel for schedule(static) if (n > parallel_threshold)
+    for (std::size_t i = 0; i < n; ++i)
+      {
+        if (ps.kind[i] != ParticleKind::fluid || !soil_phase[ps.phase[i]])
+          continue;
+        const std::uint32_t            *list = nbr.data() + i * cap;
+        const Vec<dim>                  xi   = ps.x[i];
+        const Vec<dim>                  vi   = ps.v[i];
+        Eigen::Matrix<double, dim, dim> L =
+          Eigen::Matrix<double, dim, dim>::Zero();
+        double p_num = 0, p_den = 0;
+        bool   wet = false;
+        for (std::uint32_t q = 0; q < nbr_count[i]; ++q)
+          {
+            const std::uint32_t j   = list[q];
+            const Vec<dim>      rij = xi - ps.x[j];
+            const double        r2  = rij.squaredNorm();
+            if (r2 >= 4.0 * h0 * h0 || r2 < 1e-24 * h0 * h0)
+              continue;
+            const double   r    = std::sqrt(r2);
+            const double   s    = r / h0;
+            const Vec<dim> grad = a0 / h0 * K::shape_derivative(s) / r * rij;
+            const double   Vj   = ps.m[j] / ps.rho[j];
+            const double   w    = a0 * K::shape(s);
+            if (ps.kind[j] == ParticleKind::fluid)
+              {
+                if (soil_phase[ps.phase[j]])
+                  L += Vj * (ps.v[j] - vi) * grad.transpose();
+                else
+                  {
+                    p_num += Vj * ps.p[j] * w;
+                    p_den += Vj * w;
+                    wet = true;
+                  }
+                continue;
+              }
+            const Vec<dim> nB  = ps.normal[j];
+            Vec<dim>       viB = vi;
+            if (nB.squaredNorm() > 0)
+              {
+                const double d_a = std::max(rij.dot(nB) - ps.depth[j], dmin);
+                const double beta =
+                  std::min(prm.beta_max, 1.0 + ps.depth[j] / d_a);
+                viB = beta * vi.dot(nB) * nB;
+              }
+            L -= Vj * viB * grad.transpose();
+            p_num += Vj * ps.p[j] * w;
+            p_den += Vj * w;
+          }
+        ps.p[i]           = wet && p_den > 0 ? p_num / p_den : pb;
+        const auto &model = soil_models[ps.phase[i]];
+        if (step_dt > 0)
+          {
+            Tensor3 L3                            = Tensor3::Zero();
+            L3.template topLeftCorner<dim, dim>() = L;
+            model.update(ps.stress[i], L3, step_dt);
+          }
+        soil_wave_speed[i] =
+          model.wave_speed(DruckerPragerSoil::pressure(ps.stress[i]),
+                           ps.rho[i]);
+      }
+  }
+
+  template <int dim>
+  void
+  Solver<dim>::smooth_soil_stress()
+  {
+    // Stress regularisation (Nguyen et al. 2017, Landslides 14, with a
+    // Shepard instead of their MLS kernel): collocated SPH has a zero-energy
+    // mode, rows moving in alternation give no velocity gradient, that leaves
+    // a saw-tooth in the stress; a Shepard average over the soil neighbours
+    // every few steps removes it.
+    using K               = CubicSplineKernel<dim>;
+    const std::size_t n   = ps.size();
+    const double      h0  = prm.h_factor * prm.dp;
+    const double      w0  = K::value(0.0, h0);
+    const std::size_t cap = nbr_cap;
+    stress_scratch.resize(n);
+#pragma omp parallel for schedule(static) if (n > parallel_threshold)
+    for (std::size_t i = 0; i < n; ++i)
+      {
+        stress_scratch[i] = ps.stress[i];
+        if (ps.kind[i] != ParticleKind::fluid || !soil_phase[ps.phase[i]])
+          continue;
+        const std::uint32_t *list = nbr.data() + i * cap;
+        double               vw   = ps.m[i] / ps.rho[i] * w0;
+        double               sum  = vw;
+        Tensor3              s    = vw * ps.stress[i];
+        for (std::uint32_t q = 0; q < nbr_count[i]; ++q)
+          {
+            const std::uint32_t j = list[q];
+            if (ps.kind[j] != ParticleKind::fluid || !soil_phase[ps.phase[j]])
+              continue;
+            const double r2 = (ps.x[i] - ps.x[j]).squaredNorm();
+            if (r2 >= 4.0 * h0 * h0)
+              continue;
+            vw = ps.m[j] / ps.rho[j] * K::value(std::sqrt(r2), h0);
+            sum += vw;
+            s += vw * ps.stress[j];
+          }
+        stress_scratch[i] = s / sum;
+      }
+    ps.stress.swap(stress_scratch);
+  }
+
+  template <int dim>
+  void
+  Solver<dim>::soil_interactions()
+  {
+    // a_i = sum_j m_j (sigma_i/rho_i^2 + sigma_j/rho_j^2) . grad_i W_ij
+    //       - m_j Pi_ij grad_i W_ij                (soil neighbours)
+    //       - sum_f V_f (p_f - p_i) grad_i W_if / rho_s   (pore pressure)
+    //       + g.
+    // The stress term is P3 eq. 2.3.17 with the effective stress and the
+    // partial density (Bui et al. 2008, eq. 30).  Against stress noise a
+    // Monaghan artificial viscosity with the soil's P-wave speed (Bui et al.
+    // 2008, eq. 41); no artificial stress: a cohesionless Drucker-Prager
+    // cone with alpha < sqrt(3)/2 keeps every principal stress compressive
+    // (tension cut-off to the apex), and the tensile instability of SPH
+    // needs a tensile principal stress (Gray, Monaghan & Swift 2001).
+    // The pore-pressure gradient in difference form -(1-n) grad p /
+    // rho_bar_s = -grad p / rho_s vanishes for a uniform p however the
+    // neighbourhood is truncated.
+    // Walls (and the layers of pressure boundaries, a filter the water
+    // passes and the soil does not): a mirror particle with the stress
+    // R sigma_i R, R = I - 2 n n^T, so that the shear across the wall
+    // cancels (friction-free) and the normal stress pushes back.
+    using K                = CubicSplineKernel<dim>;
+    using Mat              = Eigen::Matrix<double, dim, dim>;
+    const std::size_t n    = ps.size();
+    const double      h0   = prm.h_factor * prm.dp;
+    const double      a0   = K::alpha(1.0 / h0);
+    const std::size_t cap  = nbr_cap;
+    const auto        av   = prm.soil_artificial_viscosity;
+    const double      dmin = 0.05 * prm.dp;
+#pragma omp parallel for schedule(dynamic, 128) if (n > parallel_threshold)
+    for (std::size_t i = 0; i < n; ++i)
+      {
+        if (ps.kind[i] != ParticleKind::fluid || !soil_phase[ps.phase[i]])
+          continue;
+        const std::uint32_t *list  = nbr.data() + i * cap;
+        const Vec<dim>       xi    = ps.x[i];
+        const Vec<dim>       vi    = ps.v[i];
+        const double         rhoi  = ps.rho[i];
+        const double         rho_s = phase_table[ps.phase[i]].rho0;
+        const double         pi    = ps.p[i];
+        const double         ci    = soil_wave_speed[i];
+        const Mat si   = ps.stress[i].template topLeftCorner<dim, dim>();
+        const Mat si_r = si / (rhoi * rhoi);
+        Vec<dim>  acc  = Vec<dim>::Zero();
+        Vec<dim>  gp   = Vec<dim>::Zero(); // sum V (p_j - p_i) grad W
+        bool      wet  = false;
+        for (std::uint32_t q = 0; q < nbr_count[i]; ++q)
+          {
+            const std::uint32_t j   = list[q];
+            const Vec<dim>      rij = xi - ps.x[j];
+            const double        r2  = rij.squaredNorm();
+            if (r2 >= 4.0 * h0 * h0 || r2 < 1e-24 * h0 * h0)
+              continue;
+            const double   r = std::sqrt(r2);
+            const Vec<dim> grad =
+              a0 / h0 * K::shape_derivative(r / h0) / r * rij;
+            const double Vj = ps.m[j] / ps.rho[j];
+            if (ps.kind[j] == ParticleKind::fluid)
+              {
+                if (!soil_phase[ps.phase[j]])
+                  {
+                    gp += Vj * (ps.p[j] - pi) * grad;
+                    wet = true;
+                    continue;
+                  }
+                const double rhoj = ps.rho[j];
+                const Mat sj = ps.stress[j].template topLeftCorner<dim, dim>();
+                acc += ps.m[j] * (si_r + sj / (rhoj * rhoj)) * grad;
+                const double vdotr = (vi - ps.v[j]).dot(rij);
+                acc -= ps.m[j] *
+                       av.pi(vdotr,
+                             r2,
+                             h0,
+                             0.5 * (ci + soil_wave_speed[j]),
+                             0.5 * (rhoi + rhoj)) *
+                       grad;
+                continue;
+              }
+            const Vec<dim> nB = ps.normal[j];
+            const Mat      R  = Mat::Identity() - 2.0 * nB * nB.transpose();
+            acc += Vj * (si + R * si * R) / rhoi * grad;
+            Vec<dim> viB = vi;
+            if (nB.squaredNorm() > 0)
+              {
+                const double d_a = std::max(rij.dot(nB) - ps.depth[j], dmin);
+                const double beta =
+                  std::min(prm.beta_max, 1.0 + ps.depth[j] / d_a);
+                viB = beta * vi.dot(nB) * nB;
+              }
+            acc -= rhoi * Vj * av.pi(viB.dot(rij), r2, h0, ci, rhoi) * grad;
+            gp += Vj * (ps.p[j] - pi) * grad;
+          }
+        if (wet)
+          acc -= gp / rho_s;
+        ps.a[i]      = acc + prm.gravity;
+        ps.v_xsph[i] = Vec<dim>::Zero();
+      }
+  }
+
+  template <int dim>
+  void
+  Solver<dim>::kick_with_drag(const double half_dt)
+  {
+    // Half kick v += dt/2 a with the drag f = n^2 rho_w g / k (v_s - v_w)
+    // (P3 eqs. 2.5.1-2.5.2) relaxed exactly (relax_drag_exactly, drag.h):
+    // each particle forms a two-body mixture with the other layer
+    // interpolated at its position (partial density sum_j m_j W_ij, Shepard
+    // velocity and acceleration, P3 eq. 2.1.5); the mixture keeps its
+    // momentum plus the external impulse, the slip relaxes as
+    // exp(-lambda dt).  No time-step limit for any k: for lambda dt >> 1 the
+    // slip is Darcy's.  All particles are updated from the velocities
+    // before the kick (Jacobi), so the result does not depend on the order.
+    using K               = CubicSplineKernel<dim>;
+    const std::size_t n   = ps.size();
+    const double      h0  = prm.h_factor * prm.dp;
+    const double      w0  = K::value(0.0, h0);
+    const std::size_t cap = nbr_cap;
+    kick_scratch.resize(n);
+#pragma omp parallel for schedule(static) if (n > parallel_threshold)
+    for (std::size_t i = 0; i < n; ++i)
+      {
+        if (ps.kind[i] != ParticleKind::fluid)
+          {
+            kick_scratch[i] = ps.v[i];
+            continue;
+          }
+        const auto &ph_i   = phase_table[ps.phase[i]];
+        const bool  soil_i = soil_phase[ps.phase[i]];
+        Vec<dim>    v_new  = ps.v[i] + half_dt * ps.a[i];
+        const bool  drags  = soil_i || ph_i.model == PhaseModel::tait_water;
+        if (!drags)
+          {
+            kick_scratch[i] = v_new;
+            continue;
+          }
+        const std::uint32_t *list = nbr.data() + i * cap;
+        const Vec<dim>       xi   = ps.x[i];
+        double   s_other = 0, rho_other = 0, k_sum = 0, rho_w0 = ph_i.rho0;
+        double   s_fluid = soil_i ? 0.0 : ps.m[i] / ps.rho[i] * w0;
+        Vec<dim> v_sum = Vec<dim>::Zero(), a_sum = Vec<dim>::Zero();
+        for (std::uint32_t q = 0; q < nbr_count[i]; ++q)
+          {
+            const std::uint32_t j = list[q];
+            if (ps.kind[j] != ParticleKind::fluid)
+              continue;
+            const bool   soil_j = soil_phase[ps.phase[j]];
+            const double r2     = (xi - ps.x[j]).squaredNorm();
+            if (r2 >= 4.0 * h0 * h0)
+              continue;
+            const double w  = K::value(std::sqrt(r2), h0);
+            const double vw = ps.m[j] / ps.rho[j] * w;
+            if (soil_j == soil_i)
+              {
+                if (!soil_i)
+                  s_fluid += vw;
+                continue;
+              }
+            if (soil_i &&
+                phase_table[ps.phase[j]].model != PhaseModel::tait_water)
+              continue; // no drag with a gas
+            if (soil_i)
+              rho_w0 = phase_table[ps.phase[j]].rho0;
+            s_other += vw;
+            rho_other += ps.m[j] * w;
+            v_sum += vw * ps.v[j];
+            a_sum += vw * ps.a[j];
+            k_sum += vw * ps.permeability[j];
+          }
+        if (s_other > 0 && rho_other > 0)
+          {
+            const Vec<dim> v_o = v_sum / s_other, a_o = a_sum / s_other;
+            const double   k = soil_i ? ps.permeability[i] : k_sum / s_other;
+            // Toward the edge of the soil the drag fades with the soil's
+            // coverage of the fluid particle's kernel.
+            const double chi =
+              soil_i ? 1.0 : std::min(1.0, s_other / (full_coverage * s_fluid));
+            const double beta =
+              chi * drag_coefficient(ps.porosity[i], rho_w0, k);
+            Vec<dim> v_s = soil_i ? ps.v[i] : v_o, v_f = soil_i ? v_o : ps.v[i];
+            const Vec<dim> a_s = soil_i ? ps.a[i] : a_o,
+                           a_f = soil_i ? a_o : ps.a[i];
+            const double rs    = soil_i ? ps.rho[i] : rho_other,
+                         rf    = soil_i ? rho_other : ps.rho[i];
+            relax_drag_exactly<dim>(rs, rf, beta, v_s, v_f, a_s, a_f, half_dt);
+            v_new = soil_i ? v_s : v_f;
+          }
+        kick_scratch[i] = v_new;
+      }
+    ps.v.swap(kick_scratch);
+  }
+
+#define SEEPFAIL_SOIL_INSTANTIATE(D)             \
+  template void Solver<D>::soil_porosity(bool);  \
+  template void Solver<D>::soil_stress(double);  \
+  template void Solver<D>::soil_interactions();  \
+  template void Solver<D>::smooth_soil_stress(); \
+  template void Solver<D>::kick_with_drag(double);
+  SEEPFAIL_SOIL_INSTANTIATE(2)
+  SEEPFAIL_SOIL_INSTANTIATE(3)
+#undef SEEPFAIL_SOIL_INSTANTIATE
+} // namespace seepfail::sph
