@@ -149,6 +149,21 @@ def plot_field(path, out_dir):
         tri = mtri.Triangulation(x, y)
     except Exception:  # degenerate sample set
         return []
+    # Cell centres of a non-convex section (a dike's slopes, a pile's
+    # slit): the Delaunay hull bridges the gaps with long triangles; leave
+    # out any triangle with an edge over 3x its vertices' spacing.
+    near = [float("inf")] * len(x)
+    edges = []
+    for a, b, c in tri.triangles:
+        lens = []
+        for i, j in ((a, b), (b, c), (c, a)):
+            d = math.hypot(x[i] - x[j], y[i] - y[j])
+            near[i] = min(near[i], d)
+            near[j] = min(near[j], d)
+            lens.append(d)
+        edges.append(max(lens))
+    tri.set_mask([edges[k] > 3.0 * max(near[v] for v in t)
+                  for k, t in enumerate(tri.triangles)])
     written = []
     for j in range(2, len(header)):
         v = column(rows, j)
@@ -164,8 +179,8 @@ def plot_field(path, out_dir):
             ax.tricontour(tri, v, levels=10, colors="k", linewidths=0.4)
         fig.colorbar(c, ax=ax, label=pretty(name))
         ax.set_aspect("equal")
-        ax.set_xlabel("x [m]")
-        ax.set_ylabel("y [m]")
+        ax.set_xlabel(pretty(header[0]))
+        ax.set_ylabel(pretty(header[1]))
         ax.set_title(pretty(name))
         fig.tight_layout()
         written.append(save(fig, out_dir, "map_" + name))

@@ -338,6 +338,9 @@ namespace seepfail::coupling
             case AnalysisKind::fem:
               fem_parameters.parse_parameters(prm, directory);
               fem_parameters.validate();
+              bubble_field_settings = fem::parse_bubble_field_settings(prm);
+              if (bubble_field_settings.enabled)
+                air_bubble_parameters = fem::parse_air_bubble_parameters(prm);
               break;
             case AnalysisKind::sph:
               sph_description = parse_sph_parameters(prm, directory);
@@ -369,7 +372,8 @@ namespace seepfail::coupling
     switch (c.analysis().kind)
       {
         case AnalysisKind::fem:
-          fem::run_seepage_analysis(c.fem(), run, communicator);
+          fem::run_seepage_analysis(
+            c.fem(), c.air_bubbles(), c.bubble_field(), run, communicator);
           break;
         case AnalysisKind::sph:
           if (dealii::Utilities::MPI::n_mpi_processes(communicator) != 1)

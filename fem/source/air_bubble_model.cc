@@ -106,6 +106,8 @@ namespace seepfail::fem
   AirBubbleModel::generation_rate(const double         n,
                                   const AirBubbleCell &cell) const
   {
+    if (!cell.saturated)
+      return 0.0; // continuous air phase: no trapped bubbles form
     double pressure, r, a;
     bubble_state(n, cell, pressure, r, a);
     const double dry   = da::atmosphere - vapour_pressure;
@@ -129,8 +131,8 @@ namespace seepfail::fem
     const double lift =
       gamma_w * (1.0 + std::max(0.0, cell.upward_gradient)) * 2.0 * r;
     const double hold = cell.vertical_effective_stress;
-    if (hold <= 0)
-      return 1.0; // no effective stress: the ground cannot hold gas
+    if (!cell.saturated || hold <= 0)
+      return 1.0; // unsaturated, or no effective stress: gas is not held
     // A smooth switch over +-10 % of the holding stress.
     return std::clamp((lift / hold - 0.9) / 0.2, 0.0, 1.0);
   }

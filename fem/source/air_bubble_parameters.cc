@@ -84,7 +84,38 @@ namespace seepfail::fem
                       std::to_string(d.specific_gravity),
                       Double(1.01, 10),
                       "Specific gravity of the grains G_s [-].");
+    prm.declare_entry("Enabled",
+                      "false",
+                      Bool(),
+                      "Analysis = fem: run the air-bubble model on the FEM "
+                      "cells with the seepage solution (air-volume field in "
+                      "the VTU, the D x D square of the Terzaghi-prism "
+                      "entries in bubbles.csv).  The holding test always "
+                      "uses it.");
+    prm.declare_entry("Permeability feedback",
+                      "true",
+                      Bool(),
+                      "Analysis = fem: multiply each cell's conductivity by "
+                      "S_w^3 of its trapped air (Irmay 1954).");
+    prm.declare_entry("Failure safety factor",
+                      "1.0",
+                      Double(0),
+                      "Analysis = fem: the D x D square is reported failed "
+                      "when its FS = i_cr / i falls to this value [-] (the "
+                      "seed: i_cr / i near 1.0-1.1 at failure, P1 6.1).");
     prm.leave_subsection();
+  }
+
+  BubbleFieldSettings
+  parse_bubble_field_settings(dealii::ParameterHandler &prm)
+  {
+    BubbleFieldSettings s;
+    prm.enter_subsection("Air bubbles");
+    s.enabled               = prm.get_bool("Enabled");
+    s.permeability_feedback = prm.get_bool("Permeability feedback");
+    s.failure_safety_factor = prm.get_double("Failure safety factor");
+    prm.leave_subsection();
+    return s;
   }
 
   AirBubbleParameters

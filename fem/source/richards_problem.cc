@@ -81,6 +81,12 @@ namespace seepfail::fem
         soil.model            = make_model(sp, soil.theta_s);
         soil.specific_storage = sp.specific_storage;
         soil.specific_gravity = sp.specific_gravity;
+        soil.relative_density =
+          sp.e_max > sp.e_min
+            ? std::clamp((sp.e_max - soil.void_ratio) / (sp.e_max - sp.e_min),
+                         0.0,
+                         1.0)
+            : 0.5;
         soil.anisotropy_angle = sp.anisotropy_angle_deg * M_PI / 180.0;
         for (unsigned int d = 0; d < 3; ++d)
           soil.saturated_conductivity[d] =
@@ -490,6 +496,7 @@ namespace seepfail::fem
         {
           const Soil          &s = soil(cell->material_id());
           const Tensor<2, dim> K = conductivity_tensor(s);
+          const double         factor = conductivity_factor_of(cell);
           A                      = 0;
           b                      = 0;
           bn                     = 0;
@@ -500,7 +507,8 @@ namespace seepfail::fem
           fm.get_function_values(psi_old, psi_n);
           for (unsigned int q = 0; q < q_stiff.size(); ++q)
             {
-              const Tensor<2, dim> Kq  = s.relative_conductivity(psi_q[q]) * K;
+              const Tensor<2, dim> Kq =
+                s.relative_conductivity(psi_q[q]) * factor * K;
               const Tensor<1, dim> Kez = Kq * ez;
               const double         src =
                 source_term ? source_term(fv.quadrature_point(q)) : 0.0;
@@ -584,6 +592,7 @@ namespace seepfail::fem
         {
           const Soil          &s = soil(cell->material_id());
           const Tensor<2, dim> K = conductivity_tensor(s);
+          const double         factor = conductivity_factor_of(cell);
           b                      = 0;
           fv.reinit(cell);
           fm.reinit(cell);
@@ -593,8 +602,8 @@ namespace seepfail::fem
           fm.get_function_values(psi_old, psi_n);
           for (unsigned int q = 0; q < q_stiff.size(); ++q)
             {
-              const Tensor<1, dim> flux =
-                s.relative_conductivity(psi_q[q]) * (K * (grad_q[q] + ez));
+              const Tensor<1, dim> flux = s.relative_conductivity(psi_q[q]) *
+                                          factor * (K * (grad_q[q] + ez));
               const double src =
                 source_term ? source_term(fv.quadrature_point(q)) : 0.0;
               for (unsigned int i = 0; i < n; ++i)
@@ -839,6 +848,8 @@ namespace seepfail::fem
                 std::to_string(s.last_change) + " m)");
             continue;
           }
+        if (after_step)
+          after_step(dt);
         if (steady)
           {
             // steady when the largest pseudo-step no longer moves psi

@@ -74,7 +74,9 @@ namespace seepfail::fem
             const double   psi = in.solution_values[q];
             Tensor<1, dim> gh  = in.solution_gradients[q];
             gh[dim - 1] += 1.0;
-            const Tensor<1, dim> qv = -s.relative_conductivity(psi) * (K * gh);
+            const Tensor<1, dim> qv = -s.relative_conductivity(psi) *
+                                      problem.conductivity_factor_of(cell) *
+                                      (K * gh);
             unsigned int         c  = 0;
             if (head)
               out[q](c++) = psi + in.evaluation_points[q][dim - 1];
@@ -244,6 +246,8 @@ namespace seepfail::fem
       if (cell->is_locally_owned())
         subdomain(cell->active_cell_index()) = cell->subdomain_id();
     data_out.add_data_vector(subdomain, "subdomain");
+    for (const auto &[name, field] : cell_fields)
+      data_out.add_data_vector(*field, name);
     data_out.build_patches(problem.get_mapping(), dh.get_fe().degree);
     const std::string name = numbered("fem", ".vtu");
     const auto        temp = temporary_sibling(run.file(name));
@@ -448,12 +452,78 @@ namespace seepfail::fem
 
   template <int dim>
   void
+  SeepageOutput<dim>::write_field_samples()
+  {
+    // One row per cell centre: the maps of the report (FS map, head
+    // contours) are drawn from these by apps/plot_report.py.
+    const auto       &dh = problem.get_dof_handler();
+    FEValues<dim>     fv(problem.get_mapping(),
+                     dh.get_fe(),
+                     Quadrature<dim>(Point<dim>::unit_vector(0) * 0.5 +
+                                     Point<dim>::unit_vector(dim - 1) * 0.5),
+                     update_values | update_gradients |
+                       update_quadrature_points);
+    std::vector<double>         v(1);
+    std::vector<Tensor<1, dim>> g(1);
+    std::vector<double>         mine;
+    const std::size_t           width = 6 + cell_fields.size();
+    for (const auto &cell : dh.active_cell_iterators())
+      if (cell->is_locally_owned())
+        {
+          fv.reinit(cell);
+          fv.get_function_values(problem.solution(), v);
+          fv.get_function_gradients(problem.solution(), g);
+          const Point<dim> &c    = fv.quadrature_point(0);
+          const double      i_up = -(g[0][dim - 1] + 1.0);
+          const double      icr =
+            problem.soil(cell->material_id()).critical_gradient();
+          mine.insert(mine.end(),
+                      {c[0],
+                       c[dim - 1],
+                       v[0],
+                       v[0] + c[dim - 1],
+                       i_up,
+                       i_up > 0 ? std::min(icr / i_up, 100.0) : 100.0});
+          for (const auto &f : cell_fields)
+            mine.push_back((*f.second)[cell->active_cell_index()]);
+        }
+    const auto all = Utilities::MPI::gather(problem.comm, mine, 0);
+    if (!run.is_writer())
+      return;
+    std::vector<std::string> columns = {"x_m",
+                                        "z_m",
+                                        "pressure_head_m",
+                                        "total_head_m",
+                                        "upward_gradient",
+                                        "local_safety_factor"};
+    for (const auto &f : cell_fields)
+      columns.push_back(f.first);
+    CsvTable csv(run.file(numbered("fem_field", ".csv")),
+                 columns,
+                 {"cell-centre samples at t = " +
+                  std::to_string(problem.time()) +
+                  " s; local FS = i_cr / i_up (100 where the flow is not "
+                  "upward)"});
+    for (const auto &part : all)
+      for (std::size_t k = 0; k + width <= part.size(); k += width)
+        csv.add_row(std::vector<double>(part.begin() + k,
+                                        part.begin() + k + width));
+    csv.flush();
+    run.add_file("fem_field_NNNN.csv",
+                 "cell-centre samples of pressure head, total head, upward "
+                 "gradient and local FS (and the bubble fields), per output");
+  }
+
+  template <int dim>
+  void
   SeepageOutput<dim>::write()
   {
     const double t      = problem.time();
     const bool   writer = run.is_writer();
     if (post.vtu)
       write_vtu();
+    if (post.vtu && dim == 2)
+      write_field_samples();
     if (post.boundary_flux || post.water_balance)
       {
         std::vector<double> row = {t};

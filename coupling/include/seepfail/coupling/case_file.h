@@ -149,6 +149,13 @@ namespace seepfail::coupling
       return air_bubble_parameters;
     }
 
+    /** @brief How the bubble model couples to an FEM analysis. */
+    const fem::BubbleFieldSettings &
+    bubble_field() const
+    {
+      return bubble_field_settings;
+    }
+
     /** @brief Holding-test description. */
     const fem::HoldingTestParameters &
     holding_test() const
@@ -169,6 +176,7 @@ namespace seepfail::coupling
     fem::SeepageParameters     fem_parameters;
     sph::CaseDescription       sph_description;
     fem::AirBubbleParameters   air_bubble_parameters;
+    fem::BubbleFieldSettings   bubble_field_settings;
     fem::HoldingTestParameters holding_test_parameters;
     nlohmann::json             parameter_values;
   };

@@ -105,6 +105,10 @@ namespace seepfail::fem
     double porosity = 0.45;
     /** @brief Relative density D_r [-] (0..1). */
     double relative_density = 0.5;
+    /** @brief Whether the pores are water-filled (psi >= 0).  Above the
+     *  phreatic line the gas joins the continuous air phase: no bubbles
+     *  form and any gas there vents with the escape time. */
+    bool saturated = true;
   };
 
   /**

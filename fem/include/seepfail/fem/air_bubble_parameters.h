@@ -9,6 +9,7 @@
 
 #include <seepfail/common/run_directory.h>
 #include <seepfail/fem/air_bubble_model.h>
+#include <seepfail/fem/bubble_field_settings.h>
 #include <seepfail/fem/holding_test.h>
 
 #include <deal.II/base/parameter_handler.h>
@@ -25,6 +26,10 @@ namespace seepfail::fem
    *         naming the entry for inconsistent values. */
   AirBubbleParameters
   parse_air_bubble_parameters(dealii::ParameterHandler &prm);
+
+  /** @brief Read the FEM-coupling entries of subsection `Air bubbles`. */
+  BubbleFieldSettings
+  parse_bubble_field_settings(dealii::ParameterHandler &prm);
 
   /** @brief A holding test as a case file describes it. */
   struct HoldingTestParameters

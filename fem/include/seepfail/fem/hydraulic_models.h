@@ -183,6 +183,9 @@ namespace seepfail::fem
     double porosity         = 0.4; ///< \f$n = e/(1+e)\f$ [-]
     double void_ratio       = 0.667; ///< \f$e\f$ [-]
     double specific_gravity = 2.65;  ///< \f$G_s\f$ [-]
+    /** @brief Relative density \f$D_r = (e_{max} - e)/(e_{max} - e_{min})\f$
+     *         [-] in 0..1 (the bubble model's generation rate, P1 3.3). */
+    double relative_density = 0.5;
 
     /** @brief \f$\theta(\psi) = \theta_r + (\theta_s - \theta_r) S_e\f$ [-]. */
     double

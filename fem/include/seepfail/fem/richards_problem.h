@@ -92,6 +92,27 @@ namespace seepfail::fem
     /** @brief Optional total head [m] replacing every 'total head'
      *         boundary's hydrograph (manufactured solutions). */
     std::function<double(const dealii::Point<dim> &)> head_override;
+    /**
+     * @brief Optional factor on the conductivity of each active cell
+     *        (indexed by active_cell_index(); empty: 1 everywhere), e.g. the
+     *        \f$S_w^3\f$ of trapped air bubbles (air_bubble_model.h).  Read
+     *        at every assembly, so it may change between steps.
+     */
+    std::vector<double> conductivity_factor;
+    /** @brief Called by run() after every accepted step with its size [s]
+     *         (before any output of that step), e.g. to advance the
+     *         air-bubble field with the new seepage state. */
+    std::function<void(double)> after_step;
+
+    /** @brief The conductivity factor of @p cell (1 if none is set). */
+    template <typename CellIterator>
+    double
+    conductivity_factor_of(const CellIterator &cell) const
+    {
+      return conductivity_factor.empty()
+               ? 1.0
+               : conductivity_factor[cell->active_cell_index()];
+    }
 
     /** @name State and results */
     ///@{

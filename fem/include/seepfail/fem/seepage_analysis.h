@@ -21,6 +21,8 @@
 #define SEEPFAIL_FEM_SEEPAGE_ANALYSIS_H
 
 #include <seepfail/common/run_directory.h>
+#include <seepfail/fem/air_bubble_model.h>
+#include <seepfail/fem/bubble_field_settings.h>
 
 #include <deal.II/base/mpi.h>
 #include <deal.II/base/parameter_handler.h>
@@ -222,6 +224,19 @@ namespace seepfail::fem
   run_seepage_analysis(const SeepageParameters &parameters,
                        RunDirectory            &run,
                        MPI_Comm                 communicator);
+
+  /**
+   * @brief The same with the air-bubble model on the cells
+   *        (bubble_field.h) when @p settings.enabled: the gas advances after
+   *        every accepted step, the VTU gets the air-volume field and
+   *        bubbles.csv the D x D square over time.
+   */
+  void
+  run_seepage_analysis(const SeepageParameters   &parameters,
+                       const AirBubbleParameters &bubbles,
+                       const BubbleFieldSettings &settings,
+                       RunDirectory              &run,
+                       MPI_Comm                   communicator);
 } // namespace seepfail::fem
 
 #endif

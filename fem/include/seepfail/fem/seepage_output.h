@@ -11,6 +11,8 @@
 #include <seepfail/common/run_directory.h>
 #include <seepfail/fem/richards_problem.h>
 
+#include <deal.II/lac/vector.h>
+
 #include <array>
 #include <memory>
 #include <string>
@@ -74,11 +76,26 @@ namespace seepfail::fem
     PrismResult
     terzaghi_prism() const;
 
+    /**
+     * @brief Write @p field (one value per active cell, indexed by
+     *        active_cell_index()) into every VTU from now on as @p name.
+     *        The vector must outlive this object; its values are read at
+     *        each write.
+     */
+    void
+    add_cell_field(const std::string &name, const dealii::Vector<float> &field)
+    {
+      cell_fields.emplace_back(name, &field);
+    }
+
   private:
     std::string
     numbered(const std::string &stem, const std::string &ext) const;
     void
     write_vtu();
+    /** Cell-centre samples (2D) into fem_field_NNNN.csv. */
+    void
+    write_field_samples();
 
     const RichardsProblem<dim>                 &problem;
     RunDirectory                               &run;
@@ -88,6 +105,9 @@ namespace seepfail::fem
     std::unique_ptr<CsvTable> fluxes, probes, water_table, safety;
     /** (head difference [m], prism FS, FS with side friction) per output. */
     std::vector<std::array<double, 3>> prism_history;
+    /** Extra cell data of the VTU (name, values per active cell). */
+    std::vector<std::pair<std::string, const dealii::Vector<float> *>>
+      cell_fields;
 
     /** Largest total head prescribed at time @p t less the tailwater [m]. */
     double
