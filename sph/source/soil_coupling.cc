@@ -338,8 +338,8 @@ namespace seepfail::sph
     // Half kick v += dt/2 a with the drag f = n^2 rho_w g / k (v_s - v_w)
     // (P3 eqs. 2.5.1-2.5.2) relaxed exactly (relax_drag_exactly, drag.h):
     // each particle forms a two-body mixture with the other layer
-    // interpolated at its position (partial density sum_j m_j W_ij, Shepard
-    // velocity and acceleration, P3 eq. 2.1.5); the mixture keeps its
+    // interpolated at its position (Shepard partial density, velocity and
+    // acceleration, P3 eq. 2.1.5); the mixture keeps its
     // momentum plus the external impulse, the slip relaxes as
     // exp(-lambda dt).  No time-step limit for any k: for lambda dt >> 1 the
     // slip is Darcy's.  All particles are updated from the velocities
@@ -413,8 +413,18 @@ namespace seepfail::sph
             Vec<dim> v_s = soil_i ? ps.v[i] : v_o, v_f = soil_i ? v_o : ps.v[i];
             const Vec<dim> a_s = soil_i ? ps.a[i] : a_o,
                            a_f = soil_i ? a_o : ps.a[i];
-            const double rs    = soil_i ? ps.rho[i] : rho_other,
-                         rf    = soil_i ? rho_other : ps.rho[i];
+            // The other layer's partial density as a Shepard average, like
+            // its velocity and acceleration: a raw kernel sum is truncated
+            // next to walls, pressure layers and the soil's edge, so that the
+            // two sides of the exchange would see mixtures of different
+            // composition; their mixture impulses dt (rho_s a_s + rho_f
+            // a_f) / (rho_s + rho_f) then differ and leave a slip of order
+            // dt |a| independent of k (darcy_column_test.cc, side walls: q
+            // = 1.5e-7 m/s for k i = 5e-11 m/s, +294 % at k = 1e-7 m/s;
+            // -1.5 % with this average).  The drag fades there by chi.
+            const double rho_o = rho_other / s_other;
+            const double rs    = soil_i ? ps.rho[i] : rho_o,
+                         rf    = soil_i ? rho_o : ps.rho[i];
             relax_drag_exactly<dim>(rs, rf, beta, v_s, v_f, a_s, a_f, half_dt);
             v_new = soil_i ? v_s : v_f;
           }
