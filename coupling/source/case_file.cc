@@ -372,8 +372,11 @@ namespace seepfail::coupling
     switch (c.analysis().kind)
       {
         case AnalysisKind::fem:
-          fem::run_seepage_analysis(
-            c.fem(), c.air_bubbles(), c.bubble_field(), run, communicator);
+          fem::run_seepage_analysis(c.fem(),
+                                    c.air_bubbles(),
+                                    c.bubble_field(),
+                                    run,
+                                    communicator);
           break;
         case AnalysisKind::sph:
           if (dealii::Utilities::MPI::n_mpi_processes(communicator) != 1)

@@ -44,7 +44,7 @@ namespace seepfail::fem
     for (const auto &cell : problem.get_dof_handler().active_cell_iterators())
       if (cell->is_locally_owned())
         cell_index.push_back(cell->active_cell_index());
-    model = AirBubbleModel(parameters, cell_index.size());
+    model               = AirBubbleModel(parameters, cell_index.size());
     const auto n_active = tria.n_active_cells();
     air_field.reinit(n_active);
     e_field.reinit(n_active);
@@ -57,25 +57,25 @@ namespace seepfail::fem
     if (settings.permeability_feedback)
       problem.conductivity_factor.assign(n_active, 1.0);
     problem.after_step = [this](const double dt) { advance(dt); };
-    csv = std::make_unique<CsvTable>(
+    csv                = std::make_unique<CsvTable>(
       run.file("bubbles.csv"),
       std::vector<std::string>{"time_s",
-                               "square_air_volume_m3",
-                               "square_void_ratio",
-                               "square_i_cr",
-                               "square_i",
-                               "square_safety_factor",
-                               "square_heave_m",
-                               "gas_generated_mol",
-                               "gas_stored_mol",
-                               "gas_escaped_mol",
-                               "max_air_content"},
+                                              "square_air_volume_m3",
+                                              "square_void_ratio",
+                                              "square_i_cr",
+                                              "square_i",
+                                              "square_safety_factor",
+                                              "square_heave_m",
+                                              "gas_generated_mol",
+                                              "gas_stored_mol",
+                                              "gas_escaped_mol",
+                                              "max_air_content"},
       std::vector<std::string>{
-        "air-bubble field (seed P1 ch. 3-6): the D x D square downstream "
-        "of the sheet pile (P1 Fig. 3.3.2, 6.1.1): gas volume [m^3 per m], "
-        "mean void ratio, i_cr = (G_s - 1)/(1 + e), mean upward gradient i, "
-        "FS = i_cr / i, heave = gas volume / plan area; gas balance of the "
-        "whole mesh [mol per m] (generated = stored + escaped)"});
+                       "air-bubble field (seed P1 ch. 3-6): the D x D square downstream "
+                                      "of the sheet pile (P1 Fig. 3.3.2, 6.1.1): gas volume [m^3 per m], "
+                                      "mean void ratio, i_cr = (G_s - 1)/(1 + e), mean upward gradient i, "
+                                      "FS = i_cr / i, heave = gas volume / plan area; gas balance of the "
+                                      "whole mesh [mol per m] (generated = stored + escaped)"});
   }
 
   template <int dim>
@@ -87,11 +87,11 @@ namespace seepfail::fem
     std::vector<std::array<double, 4>> mine;
     const auto                        &dh = problem.get_dof_handler();
     FEFaceValues<dim>                  fv(problem.get_mapping(),
-                             dh.get_fe(),
-                             centre_quadrature<dim - 1>(),
-                             update_values | update_normal_vectors |
-                               update_quadrature_points);
-    std::vector<double> psi(1);
+                         dh.get_fe(),
+                         centre_quadrature<dim - 1>(),
+                         update_values | update_normal_vectors |
+                           update_quadrature_points);
+    std::vector<double>                psi(1);
     for (const auto &cell : dh.active_cell_iterators())
       if (cell->is_locally_owned())
         for (const unsigned int f : cell->face_indices())
@@ -101,7 +101,7 @@ namespace seepfail::fem
               if (fv.normal_vector(0)[dim - 1] < 0.3)
                 continue;
               fv.get_function_values(problem.solution(), psi);
-              const Point<dim> &q = fv.quadrature_point(0);
+              const Point<dim>     &q = fv.quadrature_point(0);
               std::array<double, 4> s{{q[0], 0, q[dim - 1], psi[0]}};
               if (dim == 3)
                 s[1] = q[1];
@@ -122,10 +122,12 @@ namespace seepfail::fem
     if (dim == 2)
       {
         // Highest sample pair around x, interpolated linearly.
-        const auto it = std::lower_bound(
-          top.begin(), top.end(), x[0], [](const auto &s, const double v) {
-            return s[0] < v;
-          });
+        const auto it = std::lower_bound(top.begin(),
+                                         top.end(),
+                                         x[0],
+                                         [](const auto &s, const double v) {
+                                           return s[0] < v;
+                                         });
         if (it == top.begin())
           return {(*it)[2], (*it)[3]};
         if (it == top.end())
@@ -136,12 +138,12 @@ namespace seepfail::fem
         return {a[2] + w * (b[2] - a[2]), a[3] + w * (b[3] - a[3])};
       }
     // 3D: nearest face centre in plan.
-    double best = std::numeric_limits<double>::infinity();
+    double                    best = std::numeric_limits<double>::infinity();
     std::pair<double, double> r{x[dim - 1], 0.0};
     for (const auto &s : top)
       {
-        const double d2 = (s[0] - x[0]) * (s[0] - x[0]) +
-                          (s[1] - x[1]) * (s[1] - x[1]);
+        const double d2 =
+          (s[0] - x[0]) * (s[0] - x[0]) + (s[1] - x[1]) * (s[1] - x[1]);
         if (d2 < best)
           {
             best = d2;
@@ -155,11 +157,10 @@ namespace seepfail::fem
   std::vector<AirBubbleCell>
   BubbleField<dim>::cell_states() const
   {
-    const auto &dh = problem.get_dof_handler();
+    const auto  &dh = problem.get_dof_handler();
     const double gamma_w =
-      dissolved_air::water_density(model.parameters().temperature_C) *
-      9.80665;
-    FEValues<dim> fv(problem.get_mapping(),
+      dissolved_air::water_density(model.parameters().temperature_C) * 9.80665;
+    FEValues<dim>               fv(problem.get_mapping(),
                      dh.get_fe(),
                      centre_quadrature<dim>(),
                      update_values | update_gradients |
@@ -174,8 +175,8 @@ namespace seepfail::fem
           fv.reinit(cell);
           fv.get_function_values(problem.solution(), psi);
           fv.get_function_gradients(problem.solution(), grad);
-          const Soil       &s = problem.soil(cell->material_id());
-          const Point<dim> &c = fv.quadrature_point(0);
+          const Soil       &s         = problem.soil(cell->material_id());
+          const Point<dim> &c         = fv.quadrature_point(0);
           const auto [z_top, psi_top] = surface_above(c);
           AirBubbleCell b;
           b.volume           = cell->measure();
@@ -185,8 +186,9 @@ namespace seepfail::fem
           b.relative_density = s.relative_density;
           b.saturated        = psi[0] >= 0;
           // dh/dz = dpsi/dz + 1; upward flow has dh/dz < 0.
-          b.upward_gradient = std::max(0.0, -(grad[0][dim - 1] + 1.0));
-          const double gamma_sat = gamma_w * (s.specific_gravity + s.void_ratio) /
+          b.upward_gradient      = std::max(0.0, -(grad[0][dim - 1] + 1.0));
+          const double gamma_sat = gamma_w *
+                                   (s.specific_gravity + s.void_ratio) /
                                    (1.0 + s.void_ratio);
           b.vertical_effective_stress =
             std::max(0.0,
@@ -257,16 +259,16 @@ namespace seepfail::fem
     MPI_Allreduce(sum, total, 5, MPI_DOUBLE, MPI_SUM, problem.comm);
     if (!(total[0] > 0))
       return r;
-    const double D  = problem.parameters.post.penetration;
-    r.found         = true;
-    r.air_volume    = total[1];
-    r.void_ratio    = total[2] / total[0];
-    r.i_cr          = (total[4] / total[0] - 1.0) / (1.0 + r.void_ratio);
-    r.i             = total[3] / total[0];
+    const double D = problem.parameters.post.penetration;
+    r.found        = true;
+    r.air_volume   = total[1];
+    r.void_ratio   = total[2] / total[0];
+    r.i_cr         = (total[4] / total[0] - 1.0) / (1.0 + r.void_ratio);
+    r.i            = total[3] / total[0];
     // (round-off gradients of a still state count as no upward flow)
-    r.safety_factor = r.i > 1e-9 ? r.i_cr / r.i
-                              : std::numeric_limits<double>::infinity();
-    r.heave         = total[1] / (total[0] / D); // over the plan area
+    r.safety_factor =
+      r.i > 1e-9 ? r.i_cr / r.i : std::numeric_limits<double>::infinity();
+    r.heave = total[1] / (total[0] / D); // over the plan area
     return r;
   }
 
@@ -276,7 +278,8 @@ namespace seepfail::fem
   {
     const auto states =
       last_states.size() == cell_index.size() ? last_states : cell_states();
-    double local[3] = {model.generated(), model.stored(states),
+    double local[3] = {model.generated(),
+                       model.stored(states),
                        model.escaped()};
     double total[3];
     MPI_Allreduce(local, total, 3, MPI_DOUBLE, MPI_SUM, problem.comm);
@@ -337,19 +340,18 @@ namespace seepfail::fem
           failure_time = t;
       }
     const double nan = std::numeric_limits<double>::quiet_NaN();
-    csv->add_row({t,
-                  sq.found ? sq.air_volume : nan,
-                  sq.found ? sq.void_ratio : nan,
-                  sq.found ? sq.i_cr : nan,
-                  sq.found ? sq.i : nan,
-                  sq.found && std::isfinite(sq.safety_factor)
-                    ? sq.safety_factor
-                    : nan,
-                  sq.found ? sq.heave : nan,
-                  gas[0],
-                  gas[1],
-                  gas[2],
-                  max_air_content()});
+    csv->add_row(
+      {t,
+       sq.found ? sq.air_volume : nan,
+       sq.found ? sq.void_ratio : nan,
+       sq.found ? sq.i_cr : nan,
+       sq.found ? sq.i : nan,
+       sq.found && std::isfinite(sq.safety_factor) ? sq.safety_factor : nan,
+       sq.found ? sq.heave : nan,
+       gas[0],
+       gas[1],
+       gas[2],
+       max_air_content()});
     if (run.is_writer())
       {
         csv->flush();

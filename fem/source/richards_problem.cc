@@ -494,12 +494,12 @@ namespace seepfail::fem
     for (const auto &cell : dof_handler.active_cell_iterators())
       if (cell->is_locally_owned())
         {
-          const Soil          &s = soil(cell->material_id());
-          const Tensor<2, dim> K = conductivity_tensor(s);
+          const Soil          &s      = soil(cell->material_id());
+          const Tensor<2, dim> K      = conductivity_tensor(s);
           const double         factor = conductivity_factor_of(cell);
-          A                      = 0;
-          b                      = 0;
-          bn                     = 0;
+          A                           = 0;
+          b                           = 0;
+          bn                          = 0;
           fv.reinit(cell);
           fm.reinit(cell);
           fv.get_function_values(psi, psi_q);
@@ -590,10 +590,10 @@ namespace seepfail::fem
     for (const auto &cell : dof_handler.active_cell_iterators())
       if (cell->is_locally_owned())
         {
-          const Soil          &s = soil(cell->material_id());
-          const Tensor<2, dim> K = conductivity_tensor(s);
+          const Soil          &s      = soil(cell->material_id());
+          const Tensor<2, dim> K      = conductivity_tensor(s);
           const double         factor = conductivity_factor_of(cell);
-          b                      = 0;
+          b                           = 0;
           fv.reinit(cell);
           fm.reinit(cell);
           fv.get_function_values(psi, psi_q);

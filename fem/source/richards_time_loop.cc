@@ -251,14 +251,20 @@ namespace seepfail::fem
   }
 
   // The members defined in this file, for the two dimensions.
-  template StepStatistics RichardsProblem<2>::step(double);
-  template StepStatistics RichardsProblem<3>::step(double);
-  template void RichardsProblem<2>::run(const std::function<void()> &);
-  template void RichardsProblem<3>::run(const std::function<void()> &);
-  template bool RichardsProblem<2>::evaluate(const Point<2> &,
-                                             double &,
-                                             Tensor<1, 2> &) const;
-  template bool RichardsProblem<3>::evaluate(const Point<3> &,
-                                             double &,
-                                             Tensor<1, 3> &) const;
+  template StepStatistics
+  RichardsProblem<2>::step(double);
+  template StepStatistics
+  RichardsProblem<3>::step(double);
+  template void
+  RichardsProblem<2>::run(const std::function<void()> &);
+  template void
+  RichardsProblem<3>::run(const std::function<void()> &);
+  template bool
+  RichardsProblem<2>::evaluate(const Point<2> &,
+                               double &,
+                               Tensor<1, 2> &) const;
+  template bool
+  RichardsProblem<3>::evaluate(const Point<3> &,
+                               double &,
+                               Tensor<1, 3> &) const;
 } // namespace seepfail::fem

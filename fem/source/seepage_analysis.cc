@@ -27,10 +27,13 @@ namespace seepfail::fem
       SeepageOutput<dim>                output(problem, run);
       std::unique_ptr<BubbleField<dim>> field;
       if (bubbles && settings.enabled)
-        field = std::make_unique<BubbleField<dim>>(
-          problem, *bubbles, settings, run, output);
-      const bool         steady = parameters.time.mode == "steady";
-      ProgressReporter   progress(std::cerr,
+        field = std::make_unique<BubbleField<dim>>(problem,
+                                                   *bubbles,
+                                                   settings,
+                                                   run,
+                                                   output);
+      const bool       steady = parameters.time.mode == "steady";
+      ProgressReporter progress(std::cerr,
                                 ProgressReporter::stderr_is_terminal(),
                                 "fem",
                                 steady ? 0.0 : parameters.time.end_time);
@@ -60,8 +63,11 @@ namespace seepfail::fem
                        RunDirectory            &run,
                        MPI_Comm                 communicator)
   {
-    run_seepage_analysis(
-      parameters, AirBubbleParameters{}, BubbleFieldSettings{}, run, communicator);
+    run_seepage_analysis(parameters,
+                         AirBubbleParameters{},
+                         BubbleFieldSettings{},
+                         run,
+                         communicator);
   }
 
   void

@@ -77,7 +77,7 @@ namespace seepfail::fem
             const Tensor<1, dim> qv = -s.relative_conductivity(psi) *
                                       problem.conductivity_factor_of(cell) *
                                       (K * gh);
-            unsigned int         c  = 0;
+            unsigned int c = 0;
             if (head)
               out[q](c++) = psi + in.evaluation_points[q][dim - 1];
             if (theta)
@@ -456,8 +456,8 @@ namespace seepfail::fem
   {
     // One row per cell centre: the maps of the report (FS map, head
     // contours) are drawn from these by apps/plot_report.py.
-    const auto       &dh = problem.get_dof_handler();
-    FEValues<dim>     fv(problem.get_mapping(),
+    const auto                 &dh = problem.get_dof_handler();
+    FEValues<dim>               fv(problem.get_mapping(),
                      dh.get_fe(),
                      Quadrature<dim>(Point<dim>::unit_vector(0) * 0.5 +
                                      Point<dim>::unit_vector(dim - 1) * 0.5),
@@ -506,8 +506,8 @@ namespace seepfail::fem
                   "upward)"});
     for (const auto &part : all)
       for (std::size_t k = 0; k + width <= part.size(); k += width)
-        csv.add_row(std::vector<double>(part.begin() + k,
-                                        part.begin() + k + width));
+        csv.add_row(
+          std::vector<double>(part.begin() + k, part.begin() + k + width));
     csv.flush();
     run.add_file("fem_field_NNNN.csv",
                  "cell-centre samples of pressure head, total head, upward "

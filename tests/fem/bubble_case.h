@@ -46,8 +46,8 @@ namespace seepfail::fem::test_support
     BubbleCase c;
     c.fem.parse_parameters(prm, holding_case.parent_path());
     c.fem.validate();
-    c.bubbles  = parse_air_bubble_parameters(prm);
-    c.settings = parse_bubble_field_settings(prm);
+    c.bubbles                = parse_air_bubble_parameters(prm);
+    c.settings               = parse_bubble_field_settings(prm);
     c.fem.post.vtu           = false;
     c.fem.post.phreatic_line = false;
     return c;
@@ -76,7 +76,7 @@ namespace seepfail::fem::test_support
     seepfail::RunDirectory run(dir, name, "test", writer);
     SeepageOutput<2>       output(problem, run);
     BubbleField<2>         field(problem, c.bubbles, c.settings, run, output);
-    BubbleRun                    r;
+    BubbleRun              r;
     problem.run([&] {
       field.write();
       r.square.push_back(field.square());

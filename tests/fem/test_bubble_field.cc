@@ -19,11 +19,11 @@ using namespace seepfail::fem::test_support;
 // head is held.
 TEST(BubbleField, NoExcessAirAndNoAgitationGivesNoBubblesAndConstantFS)
 {
-  auto c                        = read_holding_case();
-  c.bubbles.iss_percent         = 0;
-  c.bubbles.agitation_pressure  = 0;
-  c.fem.time.end_time           = 10 * 3600.0;
-  const BubbleRun r                   = run_bubble_case(c, MPI_COMM_SELF, "none");
+  auto c                       = read_holding_case();
+  c.bubbles.iss_percent        = 0;
+  c.bubbles.agitation_pressure = 0;
+  c.fem.time.end_time          = 10 * 3600.0;
+  const BubbleRun r            = run_bubble_case(c, MPI_COMM_SELF, "none");
   EXPECT_EQ(r.max_air, 0.0);
   EXPECT_EQ(r.gas[0], 0.0);
   ASSERT_GE(r.square.size(), 5u);
@@ -51,7 +51,7 @@ TEST(BubbleField, GasBalanceClosesToOneInAMillion)
 {
   auto c              = read_holding_case();
   c.fem.time.end_time = 12 * 3600.0;
-  const BubbleRun r         = run_bubble_case(c, MPI_COMM_SELF, "balance");
+  const BubbleRun r   = run_bubble_case(c, MPI_COMM_SELF, "balance");
   ASSERT_GT(r.gas[0], 0);
   EXPECT_GT(r.gas[2], 0) << "some gas escapes at the surface (P1 5.2)";
   EXPECT_LT(std::abs(r.gas[0] - r.gas[1] - r.gas[2]) / r.gas[0], 1e-6);
@@ -63,9 +63,9 @@ TEST(BubbleField, GasBalanceClosesToOneInAMillion)
 // rises, and FS = i_cr / i falls over the hours of holding.
 TEST(BubbleField, BubblesRaiseTheVoidRatioAndLowerFSOverTime)
 {
-  auto c              = read_holding_case();
-  c.fem.time.end_time = 24 * 3600.0;
-  const BubbleRun with      = run_bubble_case(c, MPI_COMM_SELF, "feedback");
+  auto c               = read_holding_case();
+  c.fem.time.end_time  = 24 * 3600.0;
+  const BubbleRun with = run_bubble_case(c, MPI_COMM_SELF, "feedback");
   c.settings.permeability_feedback = false;
   const BubbleRun without = run_bubble_case(c, MPI_COMM_SELF, "nofeedback");
   ASSERT_GE(with.square.size(), 20u);
@@ -84,11 +84,12 @@ TEST(BubbleField, BubblesRaiseTheVoidRatioAndLowerFSOverTime)
   // without the permeability feedback the gradient stays where the flow
   // field put it, so FS falls less
   EXPECT_GT(without.square.back().safety_factor, last.safety_factor);
-  EXPECT_NEAR(without.square.back().i, without.square[1].i,
+  EXPECT_NEAR(without.square.back().i,
+              without.square[1].i,
               1e-6 * without.square[1].i);
   std::cout << "L-2 on the FEM, 24 h: square e " << first.void_ratio << " -> "
-            << last.void_ratio << ", i_cr " << first.i_cr << " -> "
-            << last.i_cr << ", i " << first.i << " -> " << last.i << ", FS "
+            << last.void_ratio << ", i_cr " << first.i_cr << " -> " << last.i_cr
+            << ", i " << first.i << " -> " << last.i << ", FS "
             << first.safety_factor << " -> " << last.safety_factor
             << " (without k feedback " << without.square.back().safety_factor
             << ")\n";

@@ -11,9 +11,9 @@ using namespace seepfail::fem::test_support;
 
 TEST(ParallelBubbleField, TwoRanksGiveTheSerialGasAndSquare)
 {
-  auto c                       = read_holding_case();
-  c.fem.time.end_time          = 6 * 3600.0;
-  c.fem.solver.tolerance       = 1e-10;
+  auto c                        = read_holding_case();
+  c.fem.time.end_time           = 6 * 3600.0;
+  c.fem.solver.tolerance        = 1e-10;
   c.fem.solver.linear_tolerance = 1e-13;
   const BubbleRun parallel = run_bubble_case(c, MPI_COMM_WORLD, "parallel");
   const BubbleRun serial   = run_bubble_case(c, MPI_COMM_SELF, "serial");

@@ -53,13 +53,13 @@ namespace seepfail::fem
   /** @brief State of the D x D square at one output. */
   struct BubbleSquareState
   {
-    double air_volume     = 0; ///< gas [m^3 (per m in 2D)]
-    double void_ratio     = 0; ///< volume-weighted mean e [-]
-    double i_cr           = 0; ///< (G_s - 1)/(1 + e) [-]
-    double i              = 0; ///< volume-weighted mean upward gradient [-]
-    double safety_factor  = 0; ///< i_cr / i [-] (infinity if i = 0)
-    double heave          = 0; ///< gas volume over plan area [m]
-    bool   found          = false; ///< some cell centre lies in the square
+    double air_volume    = 0;     ///< gas [m^3 (per m in 2D)]
+    double void_ratio    = 0;     ///< volume-weighted mean e [-]
+    double i_cr          = 0;     ///< (G_s - 1)/(1 + e) [-]
+    double i             = 0;     ///< volume-weighted mean upward gradient [-]
+    double safety_factor = 0;     ///< i_cr / i [-] (infinity if i = 0)
+    double heave         = 0;     ///< gas volume over plan area [m]
+    bool   found         = false; ///< some cell centre lies in the square
   };
 
   /**
@@ -125,20 +125,19 @@ namespace seepfail::fem
     bool
     in_square(const dealii::Point<dim> &c) const;
 
-    RichardsProblem<dim>                  &problem;
-    BubbleFieldSettings                    settings;
-    RunDirectory                          &run;
-    AirBubbleModel                         model;
-    std::vector<unsigned int>              cell_index; ///< active_cell_index
-    std::vector<std::array<double, 4>>     top;        ///< x, (y), z, psi
-    dealii::Vector<float>                  air_field, e_field, icr_field,
-      fs_field;
-    std::unique_ptr<CsvTable>              csv;
+    RichardsProblem<dim>              &problem;
+    BubbleFieldSettings                settings;
+    RunDirectory                      &run;
+    AirBubbleModel                     model;
+    std::vector<unsigned int>          cell_index; ///< active_cell_index
+    std::vector<std::array<double, 4>> top;        ///< x, (y), z, psi
+    dealii::Vector<float>              air_field, e_field, icr_field, fs_field;
+    std::unique_ptr<CsvTable>          csv;
     double min_fs       = std::numeric_limits<double>::infinity();
     double initial_fs   = std::numeric_limits<double>::infinity();
     double failure_time = -1;
     double last_time    = -std::numeric_limits<double>::infinity();
-    std::vector<AirBubbleCell>             last_states;
+    std::vector<AirBubbleCell> last_states;
   };
 } // namespace seepfail::fem
 
