@@ -4,7 +4,7 @@
 #include <seepfail/fem/dissolved_air.h>
 
 #include <deal.II/base/mpi.h>
-#include <deal.II/base/quadrature.h>
+#include <deal.II/base/quadrature_lib.h>
 #include <deal.II/fe/fe_values.h>
 
 #include <algorithm>
@@ -14,20 +14,6 @@
 namespace seepfail::fem
 {
   using namespace dealii;
-
-  namespace
-  {
-    /** The quadrature of the cell centre (or face centre). */
-    template <int d>
-    Quadrature<d>
-    centre_quadrature()
-    {
-      Point<d> c;
-      for (unsigned int k = 0; k < d; ++k)
-        c[k] = 0.5;
-      return Quadrature<d>(c);
-    }
-  } // namespace
 
   template <int dim>
   BubbleField<dim>::BubbleField(RichardsProblem<dim>      &problem,
@@ -76,6 +62,9 @@ namespace seepfail::fem
                                       "mean void ratio, i_cr = (G_s - 1)/(1 + e), mean upward gradient i, "
                                       "FS = i_cr / i, heave = gas volume / plan area; gas balance of the "
                                       "whole mesh [mol per m] (generated = stored + escaped)"});
+    // The seepage state of the cells now, for the first output.
+    collect_top_surface();
+    last_states = cell_states();
   }
 
   template <int dim>
@@ -88,7 +77,7 @@ namespace seepfail::fem
     const auto                        &dh = problem.get_dof_handler();
     FEFaceValues<dim>                  fv(problem.get_mapping(),
                          dh.get_fe(),
-                         centre_quadrature<dim - 1>(),
+                         QMidpoint<dim - 1>(),
                          update_values | update_normal_vectors |
                            update_quadrature_points);
     std::vector<double>                psi(1);
@@ -162,7 +151,7 @@ namespace seepfail::fem
       dissolved_air::water_density(model.parameters().temperature_C) * 9.80665;
     FEValues<dim>               fv(problem.get_mapping(),
                      dh.get_fe(),
-                     centre_quadrature<dim>(),
+                     QMidpoint<dim>(),
                      update_values | update_gradients |
                        update_quadrature_points);
     std::vector<double>         psi(1);
@@ -234,9 +223,8 @@ namespace seepfail::fem
     BubbleSquareState r;
     if (!problem.parameters.post.prism)
       return r;
-    const auto &dh = problem.get_dof_handler();
-    const auto  states =
-      last_states.size() == cell_index.size() ? last_states : cell_states();
+    const auto &dh     = problem.get_dof_handler();
+    const auto &states = last_states;
     // volume, gas volume, e V, i V, G_s V
     double      sum[5] = {0, 0, 0, 0, 0};
     std::size_t k      = 0;
@@ -276,10 +264,8 @@ namespace seepfail::fem
   std::array<double, 3>
   BubbleField<dim>::gas_balance() const
   {
-    const auto states =
-      last_states.size() == cell_index.size() ? last_states : cell_states();
     double local[3] = {model.generated(),
-                       model.stored(states),
+                       model.stored(last_states),
                        model.escaped()};
     double total[3];
     MPI_Allreduce(local, total, 3, MPI_DOUBLE, MPI_SUM, problem.comm);
@@ -300,11 +286,6 @@ namespace seepfail::fem
   void
   BubbleField<dim>::write()
   {
-    if (last_states.size() != cell_index.size())
-      {
-        collect_top_surface();
-        last_states = cell_states();
-      }
     std::size_t k = 0;
     for (const auto &cell : problem.get_dof_handler().active_cell_iterators())
       if (cell->is_locally_owned())

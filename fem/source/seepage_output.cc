@@ -459,8 +459,7 @@ namespace seepfail::fem
     const auto                 &dh = problem.get_dof_handler();
     FEValues<dim>               fv(problem.get_mapping(),
                      dh.get_fe(),
-                     Quadrature<dim>(Point<dim>::unit_vector(0) * 0.5 +
-                                     Point<dim>::unit_vector(dim - 1) * 0.5),
+                     QMidpoint<dim>(),
                      update_values | update_gradients |
                        update_quadrature_points);
     std::vector<double>         v(1);

@@ -137,6 +137,7 @@ namespace seepfail::fem
     double initial_fs   = std::numeric_limits<double>::infinity();
     double failure_time = -1;
     double last_time    = -std::numeric_limits<double>::infinity();
+    /** Seepage state of the cells at the last advance (or at the start). */
     std::vector<AirBubbleCell> last_states;
   };
 } // namespace seepfail::fem
