@@ -23,3 +23,5 @@ seepfail_add_test(test_sph_soil_column LABEL validation
   SOURCES soil_column_test.cc LIBRARIES seepfail_sph)
 seepfail_add_test(test_sph_darcy_column LABEL validation
   SOURCES darcy_column_test.cc LIBRARIES seepfail_sph)
+seepfail_add_test(test_sph_consolidation LABEL validation
+  SOURCES consolidation_test.cc LIBRARIES seepfail_sph)

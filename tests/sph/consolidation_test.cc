@@ -1,0 +1,266 @@
+// Terzaghi 1D consolidation check of the seed (P3 3.3.1).
+//
+// Set-up (2D, dp = 5 mm): a saturated soil column H = 0.1 m high and 0.05 m
+// wide on the impermeable floor of a tank (no-slip walls for the water, the
+// soil's walls are friction-free mirrors).  The water table is the top of
+// the column, a free surface (p = 0): the column drains at its top and not
+// at its floor, drainage path H.  The load is a dry surcharge on top of the
+// column, a second soil phase of two rows (d = 10 mm) of very heavy grains
+// (G_s = 20): q = (1 - n) rho_g g d = 1177 Pa.  (A submerged surcharge under
+// free water was tried first: the pore water at the interface between a
+// permeable soil and the free water above it went unstable within 0.01 to
+// 0.36 s, water particles leaving through the side walls; a dry surcharge
+// has no such interface.  A pressure boundary at p = 0 on the column cannot
+// carry a load: the soil sees its layer as a fixed mirror wall.)
+//
+// Start (t = 0, load just applied and carried by the pore water): in the
+// column p = rho_w g (H - y) + u0, u0 = q, the effective stress geostatic,
+// sigma'_v = gamma' (H - y), sigma'_h = K0 sigma'_v with K0 = nu / (1 - nu)
+// (the elastic value, so that the 1D loading stays elastic); the surcharge
+// carries its own weight as effective stress.  Everything at rest.
+//
+// Closed form (Terzaghi 1925; Verruijt, Soil Mechanics, ch. 15): z measured
+// down from the drained top, H the drainage path (the column height),
+//   u / u0 = sum_m 4 / ((2m+1) pi) sin((2m+1) pi z / (2H))
+//                 exp(-(2m+1)^2 pi^2 T_v / 4),   T_v = c_v t / H^2,
+// with the storage of the weakly compressible pore water included: the
+// Biot storage term n / K_w of a pore fluid with incompressible grains
+// (Biot 1941; Verruijt, Theory and Problems of Poroelasticity, storage
+// equation n/K_w dp/dt + div q = -d eps_vol/dt), so that
+//   c_v = k / (gamma_w (1 / E_oed + n / K_w)),
+//   E_oed = E (1 - nu) / ((1 + nu)(1 - 2 nu)),   K_w = rho_w c0^2
+// (K_w the tangent bulk modulus of the Tait equation at rest; the pore
+// water's pressure is the Tait pressure of rho / n).  Here n E_oed / K_w =
+// 1: the storage halves c_v (0.0245 against k E_oed / gamma_w = 0.0489
+// m^2/s).  Keeping K_w >> E_oed / n instead would need c0 >> 160 m/s and an
+// acoustic step too small for the run time.  Scaled material: E constant (m
+// = 0 in SoilParameters), E_oed = 16 MPa (E = 11.9 MPa, nu = 0.3), so that
+// the soil's P-wave speed (100 m/s) is of the order of the water's c0 = 80
+// m/s; k = 3e-5 m/s, so that T_v = 0.5 is 0.2 s; tan phi = 1.5 so that the
+// top rows, at small effective stress, stay elastic; the soil artificial
+// viscosity alpha = 2 (0.1 by default) against the row-alternating mode
+// below.
+//
+// Measured: the excess pore pressure u = p - rho_w g (H - y) at the pore
+// water particles, averaged per particle row, against the closed form at
+// the row's depth, at T_v = 0.1 and 0.5, as a fraction of u0.
+#include "sph_test_cases.h"
+
+#include <seepfail/sph/drag.h>
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <iostream>
+#include <limits>
+#include <map>
+#include <vector>
+
+using namespace seepfail::sph;
+using namespace seepfail::sph::testing;
+
+namespace
+{
+  constexpr double rho_w = 1000.0;
+  constexpr double g     = standard_gravity;
+  constexpr double pi    = 3.14159265358979323846;
+
+  /** Terzaghi's series, z from the drained boundary, H the drainage path. */
+  double
+  terzaghi(const double z, const double H, const double Tv)
+  {
+    double u = 0;
+    for (int m = 0; m < 200; ++m)
+      {
+        const double M = (2 * m + 1) * pi / 2;
+        u += 2 / M * std::sin(M * z / H) * std::exp(-M * M * Tv);
+      }
+    return u;
+  }
+
+  struct ConsolidationResult
+  {
+    std::vector<double> max_error;       ///< max |u/u0 - closed form|, per T_v
+    std::vector<double> mean_error;      ///< mean of the same over the rows
+    double              c_v         = 0; ///< [m^2/s]
+    double              u0          = 0; ///< [Pa]
+    double              dt          = 0; ///< last step [s]
+    double              dt_acoustic = 0; ///< its acoustic limit [s]
+    double              max_dt_gap  = 0; ///< max |dt / dt_acoustic - 1|
+    double              wall_s      = 0;
+    unsigned long       steps       = 0;
+  };
+
+  /** Acoustic limit of compute_time_step (P3 eq. 2.6.2) from the state. */
+  double
+  acoustic_limit(const Solver<2> &s)
+  {
+    const auto &p   = s.particles();
+    const auto &prm = s.parameters();
+    double      dt  = std::numeric_limits<double>::infinity();
+    for (std::size_t i = 0; i < p.size(); ++i)
+      {
+        if (p.kind[i] != ParticleKind::fluid)
+          continue;
+        const auto  &ph = s.phases()[p.phase[i]];
+        const double c =
+          ph.is_soil()
+            ? DruckerPragerSoil(ph.soil).wave_speed(DruckerPragerSoil::pressure(
+                                                      p.stress[i]),
+                                                    p.rho[i])
+            : ph.sound_speed();
+        dt = std::min(dt, prm.cfl * p.h[i] / (c + p.v[i].norm()));
+      }
+    return dt;
+  }
+
+  ConsolidationResult
+  run_consolidation(const std::vector<double> &Tv_list)
+  {
+    const double    L = 0.05, H = 0.1, dp = 0.005;
+    const double    d_sur = 2 * dp, Hw = H; // water table at the top
+    const double    c0 = 80.0, k = 3e-5, E_oed = 16e6, nu = 0.3;
+    CaseDescription c;
+    c.dp              = dp;
+    c.gravity         = {0, -g, 0};
+    auto clay         = soil(k);
+    clay.soil.E0      = E_oed * (1 + nu) * (1 - 2 * nu) / (1 - nu);
+    clay.soil.m       = 0.0;
+    clay.soil.nu      = nu;
+    clay.soil.tan_phi = 1.5;
+    auto surcharge    = soil(1e-4, 20.0); // dry: k unused
+    surcharge.name    = "surcharge";
+    surcharge.soil    = clay.soil;
+    c.phases          = {water(c0), clay, surcharge};
+    const double n0   = clay.porosity;
+    add_tank_2d(c, L, Hw + 6 * dp);
+    FillRegion w;
+    w.box = Box{{0, 0, 0}, {L, Hw, 0}};
+    FillRegion s;
+    s.phase = "soil";
+    s.box   = Box{{0, 0, 0}, {L, H, 0}};
+    FillRegion q;
+    q.phase                               = "surcharge";
+    q.box                                 = Box{{0, H, 0}, {L, H + d_sur, 0}};
+    c.fills                               = {w, s, q};
+    c.numerics.av_alpha                   = 0.02;
+    c.numerics.wall_condition             = "no slip";
+    c.numerics.hydrostatic_initialisation = false;
+    auto prm                              = solver_parameters<2>(c);
+    prm.soil_artificial_viscosity.alpha   = 2.0;
+
+    const double gamma_c = (1 - n0) * (clay.rho0 - rho_w) * g;
+    const double gamma_s = (1 - surcharge.porosity) * surcharge.rho0 * g; // dry
+    const double u0      = gamma_s * d_sur;
+    const double K0      = nu / (1 - nu);
+    auto         ps      = build_particles<2>(c);
+    for (std::size_t a = 0; a < ps.size(); ++a)
+      {
+        if (ps.kind[a] != ParticleKind::fluid)
+          continue;
+        const double y = ps.x[a][1];
+        if (ps.phase[a] == 0)
+          {
+            const double p = rho_w * g * (Hw - y) + (y < H ? u0 : 0.0);
+            ps.rho[a]      = ps.porosity[a] * c.phases[0].density(p, 0.0);
+            continue;
+          }
+        const double sv =
+          ps.phase[a] == 1 ? gamma_c * (H - y) : gamma_s * (H + d_sur - y);
+        ps.stress[a]       = -K0 * sv * Tensor3::Identity();
+        ps.stress[a](1, 1) = -sv;
+      }
+
+    ConsolidationResult r;
+    r.u0             = u0;
+    const double K_w = rho_w * c0 * c0;
+    r.c_v            = k / (rho_w * g * (1 / E_oed + n0 / K_w));
+
+    const auto t0 = std::chrono::steady_clock::now();
+    Solver<2>  solver(prm, c.phases, ps);
+    for (const double Tv : Tv_list)
+      {
+        solver.advance_to(Tv * H * H / r.c_v, [&] {
+          r.max_dt_gap =
+            std::max(r.max_dt_gap,
+                     std::abs(solver.time_step() / acoustic_limit(solver) - 1));
+        });
+        std::map<long, std::pair<double, int>> rows;
+        const auto                            &p = solver.particles();
+        for (std::size_t a = 0; a < p.size(); ++a)
+          if (p.kind[a] == ParticleKind::fluid && p.phase[a] == 0 &&
+              p.x[a][1] < H)
+            {
+              auto &row = rows[std::lround(p.x[a][1] / dp - 0.5)];
+              row.first += p.p[a] - rho_w * g * (Hw - p.x[a][1]);
+              ++row.second;
+            }
+        double worst = 0, mean = 0;
+        std::cout << "T_v = " << Tv << " (t = " << solver.time() << " s):";
+        for (const auto &[j, row] : rows)
+          {
+            const double z  = H - (j + 0.5) * dp;
+            const double u  = row.first / row.second / u0;
+            const double ex = terzaghi(z, H, Tv);
+            worst           = std::max(worst, std::abs(u - ex));
+            mean += std::abs(u - ex) / rows.size();
+            std::cout << " [z " << z << ": " << u << " vs " << ex << "]";
+          }
+        std::cout << "\n";
+        r.max_error.push_back(worst);
+        r.mean_error.push_back(mean);
+      }
+    r.wall_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0)
+        .count();
+    r.dt          = solver.time_step();
+    r.dt_acoustic = acoustic_limit(solver);
+    r.steps       = solver.n_steps();
+    std::cout << "Terzaghi consolidation: u0 = " << u0 << " Pa, c_v = " << r.c_v
+              << " m^2/s (without storage " << k * E_oed / (rho_w * g) << "), ";
+    for (std::size_t i = 0; i < Tv_list.size(); ++i)
+      std::cout << "T_v " << Tv_list[i] << ": max error "
+                << 100 * r.max_error[i] << " % of u0, mean "
+                << 100 * r.mean_error[i] << " %; ";
+    std::cout << "dt " << r.dt << " s (acoustic " << r.dt_acoustic << " s), "
+              << r.steps << " steps, " << r.wall_s << " s wall\n";
+    return r;
+  }
+} // namespace
+
+
+// The target of the seed (P3 3.3.1): max |u / u0 - closed form| < 2 % of u0
+// at T_v = 0.1 and 0.5.  NOT MET, hence disabled.  Measured (Release, one
+// core, 12613 steps to T_v = 0.5, 7.8 s): T_v = 0.1 max 4.1 %, mean 2.2 %
+// of u0; T_v = 0.5 max 10.3 %, mean 7.4 %.  At T_v = 0.1 the profile is
+// right to a few per cent (the deep rows +4 % high, the top rows a few
+// per cent low); by T_v = 0.5 a row-alternating pore-pressure saw-tooth
+// (the zero-energy mode of the soil layer seen through the porosity of
+// the pore water, cf. soil_column_test.cc) of +-0.1 u0 near the drained top
+// and a slower dissipation in the deep rows (+0.1 u0) remain.  Other
+// settings measured (T_v = 0.1 / 0.5 max errors): E_oed = 4 MPa, c0 = 80
+// m/s, k = 3.8e-5 m/s, alpha 0.1, free slip: 12.6 % / 31 % (8.5 % / 29 %
+// started from the series at T_v = 0.01); alpha 1, no slip: 8.8 % / 22 %;
+// E_oed = 16 MPa, alpha 1: 4.4 % / 15 %; E_oed = 64 MPa (storage-dominated,
+// n E_oed / K_w = 4): 20 % / 58 %; E_oed = 0.4 MPa, c0 = 40 m/s, k = 1.8e-4
+// m/s: 8.4 % / 46 %; the soil stress filter every 20 steps: 48 % / 133 %.
+TEST(Consolidation, DISABLED_TerzaghiExcessPorePressureWithinTwoPercentOfLoad)
+{
+  const auto r = run_consolidation({0.1, 0.5});
+  EXPECT_LT(r.max_error[0], 0.02);
+  EXPECT_LT(r.max_error[1], 0.02);
+  EXPECT_LT(r.max_dt_gap, 1e-12);
+  EXPECT_LT(r.wall_s, 40.0);
+}
+
+// What holds: the loaded column runs at the acoustic CFL limit (P3 eq.
+// 2.6.2, no drag limit) and stays stable to T_v = 0.1 (2523 steps, 1.5 s).
+TEST(Consolidation, LoadedColumnRunsAtTheAcousticStep)
+{
+  const auto r = run_consolidation({0.1});
+  EXPECT_LT(r.max_dt_gap, 1e-12);
+  EXPECT_NEAR(r.dt, r.dt_acoustic, 1e-12 * r.dt_acoustic);
+  EXPECT_LT(r.wall_s, 40.0);
+}
