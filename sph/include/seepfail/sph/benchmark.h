@@ -4,7 +4,9 @@
  *        dam break (~100 000 particles) and the 3D dam break with an
  *        obstacle that a well-known open CPU SPH code ships as its standard
  *        example (tank 1.6 x 0.67 x 0.4 m, dp = 0.0085 m, h = sqrt(3) dp,
- *        c0 = 33.7 m/s, CFL 0.2, 0.02 s of flow).
+ *        c0 = 33.7 m/s, CFL 0.2, 0.02 s of flow), and a saturated soil
+ *        block with upward seepage (soil and water layers, ~100 000
+ *        particles in all) timed against the 2D dam break.
  */
 #ifndef SEEPFAIL_SPH_BENCHMARK_H
 #define SEEPFAIL_SPH_BENCHMARK_H
@@ -18,11 +20,13 @@ namespace seepfail::sph
   /** @brief What `seepfail bench sph` runs. */
   struct SphBenchmarkOptions
   {
-    unsigned int threads      = 2;      ///< OpenMP threads
-    bool         run_2d       = true;   ///< the 2D dam break
-    bool         run_3d       = true;   ///< the 3D dam break with obstacle
-    double       particles_2d = 1.0e5;  ///< water particles of the 2D case
-    unsigned int steps_2d     = 200;    ///< timed steps of the 2D case
+    unsigned int threads      = 2;     ///< OpenMP threads
+    bool         run_2d       = true;  ///< the 2D dam break
+    bool         run_3d       = true;  ///< the 3D dam break with obstacle
+    double       particles_2d = 1.0e5; ///< water particles of the 2D case
+    bool         run_soil     = true; ///< the 2D soil-water block (with run_2d)
+    double particles_soil     = 1.0e5; ///< soil + water particles of that block
+    unsigned int steps_2d     = 200;   ///< timed steps of the 2D case
     double       dp_3d        = 0.0085; ///< spacing of the 3D case [m]
     double       flow_time_3d = 0.02;   ///< simulated time of the 3D case [s]
   };
