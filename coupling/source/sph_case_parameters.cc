@@ -2,6 +2,7 @@
 #include <seepfail/coupling/sph_case_parameters.h>
 #include <seepfail/sph/geometry.h>
 
+#include <algorithm>
 #include <sstream>
 #include <stdexcept>
 
@@ -158,6 +159,148 @@ namespace seepfail::coupling
       p.cohesion           = prm.get_double("Cohesion");
       return p;
     }
+    /** The soil phase's entries (P3 2.4, the seed's defaults). */
+    void
+    declare_soil(dealii::ParameterHandler &prm)
+    {
+      prm.declare_entry("Specific gravity",
+                        "2.65",
+                        Double(1.0, 10.0),
+                        "Grain specific gravity G_s; the grain density is "
+                        "G_s times the water density [-] (Toyoura sand "
+                        "2.65).");
+      prm.declare_entry("Porosity from",
+                        "porosity",
+                        Selection("porosity|relative density"),
+                        "Initial porosity n0: the entry 'Porosity', or from "
+                        "'Relative density' with e = e_max - D_r (e_max - "
+                        "e_min), n0 = e / (1 + e).");
+      prm.declare_entry("Porosity",
+                        "0.4",
+                        Double(0.0, 1.0),
+                        "Initial porosity n0 (P3 2.4: 0.4) [-], in (0, 1).");
+      prm.declare_entry("Relative density",
+                        "0.5",
+                        Double(0.0, 1.0),
+                        "Relative density D_r [-] (used with 'Porosity from "
+                        "= relative density').");
+      prm.declare_entry("Maximum void ratio",
+                        "0.97",
+                        Double(0.0),
+                        "e_max [-] (Toyoura sand 0.97).");
+      prm.declare_entry("Minimum void ratio",
+                        "0.60",
+                        Double(0.0),
+                        "e_min [-] (Toyoura sand 0.60), below e_max.");
+      prm.declare_entry("Hydraulic conductivity",
+                        "8.5e-5",
+                        Double(0.0),
+                        "Hydraulic conductivity k of the mixture-theory "
+                        "drag f = n^2 rho_w g / k (v_s - v_w) (P3 eqs. "
+                        "2.5.1-2.5.2) [m/s], positive (Toyoura sand 8.5e-5 "
+                        "m/s = 8.5e-3 cm/s).");
+      prm.declare_entry("Young's modulus",
+                        "150e6",
+                        Double(0.0),
+                        "E0, Young's modulus at the reference pressure, E = "
+                        "E0 (p/p0)^m (P3 eq. 2.4.4) [Pa], positive.");
+      prm.declare_entry("Reference pressure",
+                        "100e3",
+                        Double(0.0),
+                        "p0 of the stiffness law [Pa], positive.");
+      prm.declare_entry("Stiffness exponent",
+                        "0.5",
+                        Double(0.0, 1.0),
+                        "m of the stiffness law E = E0 (p/p0)^m [-].");
+      prm.declare_entry("Minimum stiffness pressure",
+                        "1e3",
+                        Double(0.0),
+                        "Mean effective pressure below which the stiffness "
+                        "law is not lowered further [Pa], positive.");
+      prm.declare_entry("Poisson's ratio",
+                        "0.3",
+                        Double(0.0, 0.5),
+                        "nu (P3 2.4: 0.3) [-], below 0.5.");
+      prm.declare_entry("Friction coefficient",
+                        "0.5",
+                        Double(0.0),
+                        "tan(phi) of the Mohr-Coulomb strength tau_f = "
+                        "sigma'_n tan(phi), zero cohesion (P3 2.4: 0.5) [-], "
+                        "positive.");
+      prm.declare_entry("Yield surface matching",
+                        "plane strain",
+                        Selection("plane strain|triaxial compression|"
+                                  "seed literal"),
+                        "How the Drucker-Prager cone is fitted to "
+                        "Mohr-Coulomb: 'plane strain' (alpha = sin phi, "
+                        "Davis 1968), 'triaxial compression', or 'seed "
+                        "literal' (alpha = tan phi).");
+    }
+
+    [[noreturn]] void
+    bad_soil(const std::string &entry,
+             const double       value,
+             const std::string &why)
+    {
+      std::ostringstream v;
+      v << value;
+      throw std::runtime_error("SPH entry 'Soil/" + entry + "' = '" + v.str() +
+                               "': " + why);
+    }
+
+    sph::PhaseProperties
+    parse_soil(dealii::ParameterHandler &prm, const double rho_water)
+    {
+      sph::PhaseProperties p;
+      p.name      = "soil";
+      p.model     = sph::PhaseModel::soil;
+      p.viscosity = 0.0;
+      p.rho0      = prm.get_double("Specific gravity") * rho_water;
+      if (prm.get("Porosity from") == "relative density")
+        {
+          const double e_max = prm.get_double("Maximum void ratio");
+          const double e_min = prm.get_double("Minimum void ratio");
+          const double D_r   = prm.get_double("Relative density");
+          if (!(e_min < e_max))
+            bad_soil("Minimum void ratio",
+                     e_min,
+                     "must lie below 'Maximum void ratio' = " +
+                       std::to_string(e_max));
+          const double e = e_max - D_r * (e_max - e_min);
+          p.porosity     = e / (1.0 + e);
+        }
+      else
+        p.porosity = prm.get_double("Porosity");
+      if (!(p.porosity > 0 && p.porosity < 1))
+        bad_soil("Porosity", p.porosity, "must lie in (0, 1)");
+      p.permeability = prm.get_double("Hydraulic conductivity");
+      if (!(p.permeability > 0))
+        bad_soil("Hydraulic conductivity",
+                 p.permeability,
+                 "must be positive [m/s]");
+      auto &s           = p.soil;
+      s.E0              = prm.get_double("Young's modulus");
+      s.p0              = prm.get_double("Reference pressure");
+      s.m               = prm.get_double("Stiffness exponent");
+      s.p_min_stiffness = prm.get_double("Minimum stiffness pressure");
+      s.nu              = prm.get_double("Poisson's ratio");
+      s.tan_phi         = prm.get_double("Friction coefficient");
+      s.matching =
+        sph::yield_matching_from_string(prm.get("Yield surface matching"));
+      if (!(s.E0 > 0))
+        bad_soil("Young's modulus", s.E0, "must be positive [Pa]");
+      if (!(s.p0 > 0))
+        bad_soil("Reference pressure", s.p0, "must be positive [Pa]");
+      if (!(s.p_min_stiffness > 0))
+        bad_soil("Minimum stiffness pressure",
+                 s.p_min_stiffness,
+                 "must be positive [Pa]");
+      if (!(s.nu < 0.5))
+        bad_soil("Poisson's ratio", s.nu, "must lie in [0, 0.5)");
+      if (!(s.tan_phi > 0))
+        bad_soil("Friction coefficient", s.tan_phi, "must be positive");
+      return p;
+    }
   } // namespace
 
   void
@@ -199,7 +342,11 @@ namespace seepfail::coupling
                       "Boxes filled with a phase at spacing dp, separated "
                       "by '|': 'water: 0,0 ; 0.057,0.114 | air: ...' "
                       "(phase: lower ; upper) [m].  Later fills (boxes, then "
-                      "polygons, then spheres) override earlier ones.");
+                      "polygons, then spheres) override earlier ones.  The "
+                      "phase 'soil' (subsection Soil) lies on its own layer "
+                      "(P3 Fig. 2.5.1): a water fill over the same region "
+                      "saturates it (water in the pores, volume fraction "
+                      "n0); soil without water is dry.");
     prm.declare_entry("Fill polygons",
                       "",
                       Anything(),
@@ -245,13 +392,21 @@ namespace seepfail::coupling
                       "z) below it.  The box lies against one face of the "
                       "domain; water enters through that face (the layer "
                       "moves with the inflow and refills itself) unless the "
-                      "item ends with '; closed'.");
+                      "item ends with '; closed'.  Options after the table, "
+                      "each after a ';': 'closed'; 'soil' (the layer feeds "
+                      "the soil: its pore fraction is the soil's n0); "
+                      "'inflow -y' (a layer inside the domain, e.g. a "
+                      "reservoir on a ground surface, lets water in along "
+                      "-y; also +x, -x, +y, +z, -z).");
 
     prm.enter_subsection("Water");
     declare_phase(prm, "tait water", "1000", "7", "1.0e-3");
     prm.leave_subsection();
     prm.enter_subsection("Air");
     declare_phase(prm, "ideal gas", "1.207", "1.403", "1.81e-5");
+    prm.leave_subsection();
+    prm.enter_subsection("Soil");
+    declare_soil(prm);
     prm.leave_subsection();
 
     prm.enter_subsection("Numerics");
@@ -338,7 +493,21 @@ namespace seepfail::coupling
                       "true",
                       Bool(),
                       "Start each fluid particle at the density of the "
-                      "weight of the column above it.");
+                      "weight of the column above it, and each soil "
+                      "particle at the geostatic effective stress "
+                      "(sigma'_v from the buoyant weight, K0 = 1 - sin phi).");
+    prm.declare_entry("Soil artificial viscosity alpha",
+                      "0.1",
+                      Double(0.0),
+                      "Monaghan alpha between soil particles with the "
+                      "soil's P-wave speed (Bui et al. 2008: 0.1) [-].");
+    prm.declare_entry("Soil stress filter interval",
+                      "0",
+                      Integer(0),
+                      "Steps between linear MLS filters of the soil stress "
+                      "(against the saw-tooth zero-energy mode), 0 = never; "
+                      "good for ground at rest, harmful for flowing or "
+                      "consolidating soil (solver.h) [-].");
     prm.leave_subsection();
 
     prm.enter_subsection("Output");
@@ -385,6 +554,9 @@ namespace seepfail::coupling
     prm.enter_subsection("Air");
     d.phases.push_back(parse_phase(prm, "air"));
     prm.leave_subsection();
+    prm.enter_subsection("Soil");
+    const sph::PhaseProperties soil = parse_soil(prm, d.phases.front().rho0);
+    prm.leave_subsection();
 
     for (const auto &item : split(prm.get("Fill boxes"), '|'))
       {
@@ -417,6 +589,12 @@ namespace seepfail::coupling
         f.radius = number("Fill spheres", c[1]);
         d.fills.push_back(f);
       }
+    // The soil layer (P3 2.5) is added only where a fill names it: its
+    // presence switches the solver to the superposed soil-fluid layers.
+    if (std::any_of(d.fills.begin(), d.fills.end(), [](const auto &f) {
+          return f.phase == "soil";
+        }))
+      d.phases.push_back(soil);
     if (!trim(prm.get("Tank")).empty())
       for (const auto &w :
            sph::open_tank_walls(box("Tank", prm.get("Tank"), d.dim),
@@ -436,15 +614,46 @@ namespace seepfail::coupling
       {
         const auto [phase, rest] = tagged("Pressure boundaries", item);
         const auto c             = split(rest, ';');
-        if (c.size() != 4 && !(c.size() == 5 && c[4] == "closed"))
+        if (c.size() < 4)
           bad("Pressure boundaries",
               item,
               "expected 'phase: lower ; upper ; z_ref ; t0:p0, t1:p1, ...' "
-              "and optionally '; closed'");
+              "and optionally '; closed', '; soil', '; inflow -y'");
         sph::PressureBoundaryDescription b;
         b.phase  = phase;
-        b.inflow = c.size() == 4;
-        b.box    = box("Pressure boundaries", c[0] + ";" + c[1], d.dim);
+        b.inflow = true;
+        for (std::size_t o = 4; o < c.size(); ++o)
+          {
+            if (c[o] == "closed")
+              b.inflow = false;
+            else if (c[o] == "soil")
+              {
+                b.feeds_soil = true;
+                if (d.phases.back().is_soil())
+                  b.porosity = d.phases.back().porosity;
+              }
+            else if (c[o].rfind("inflow", 0) == 0)
+              {
+                const std::string dir  = trim(c[o].substr(6));
+                const std::string axes = "xyz";
+                if (dir.size() != 2 || (dir[0] != '+' && dir[0] != '-') ||
+                    axes.find(dir[1]) == std::string::npos ||
+                    axes.find(dir[1]) >= d.dim)
+                  bad("Pressure boundaries",
+                      item,
+                      "the inflow direction is one of +x, -x, +y, -y (+z, "
+                      "-z in 3D), not '" +
+                        dir + "'");
+                b.inflow_direction[axes.find(dir[1])] =
+                  dir[0] == '+' ? 1.0 : -1.0;
+              }
+            else
+              bad("Pressure boundaries",
+                  item,
+                  "unknown option '" + c[o] +
+                    "' (allowed: closed, soil, inflow +x|-x|+y|-y|+z|-z)");
+          }
+        b.box = box("Pressure boundaries", c[0] + ";" + c[1], d.dim);
         b.reference_level = number("Pressure boundaries", c[2]);
         b.times.clear();
         b.pressures.clear();
@@ -483,6 +692,9 @@ namespace seepfail::coupling
     n.max_time_step              = prm.get_double("Maximum time step");
     n.background_pressure        = prm.get_double("Background pressure");
     n.hydrostatic_initialisation = prm.get_bool("Hydrostatic initialisation");
+    n.soil_av_alpha = prm.get_double("Soil artificial viscosity alpha");
+    n.soil_stress_filter_interval =
+      static_cast<unsigned>(prm.get_integer("Soil stress filter interval"));
     prm.leave_subsection();
 
     prm.enter_subsection("Output");

@@ -6,6 +6,7 @@
 
 #include <omp.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <iostream>
@@ -112,6 +113,50 @@ namespace seepfail::sph
         for (std::size_t k = 1; k < b.times.size(); ++k)
           if (!(b.times[k] > b.times[k - 1]))
             bad("Pressure boundaries", "times must increase");
+      }
+    for (const auto &ph : c.phases)
+      if (ph.is_soil())
+        {
+          const std::string where = "Soil";
+          if (!(ph.porosity > 0 && ph.porosity < 1))
+            bad(where + "/Porosity",
+                "porosity " + std::to_string(ph.porosity) +
+                  " must lie in (0, 1)");
+          if (!(ph.permeability > 0))
+            bad(where + "/Hydraulic conductivity", "must be positive [m/s]");
+          if (!(ph.rho0 > 0))
+            bad(where + "/Specific gravity", "must be positive");
+          try
+            {
+              ph.soil.check();
+            }
+          catch (const std::invalid_argument &e)
+            {
+              bad(where, e.what());
+            }
+        }
+    const bool soil_case =
+      std::any_of(c.phases.begin(), c.phases.end(), [](const auto &ph) {
+        return ph.is_soil();
+      });
+    for (const auto &b : c.pressure_boundaries)
+      {
+        if (b.feeds_soil && !soil_case)
+          bad("Pressure boundaries",
+              "a layer marked 'soil' needs a soil fill (phase soil)");
+        if (!(b.porosity > 0 && b.porosity <= 1))
+          bad("Pressure boundaries", "porosity must lie in (0, 1]");
+        int nonzero = 0;
+        for (unsigned d = 0; d < 3; ++d)
+          if (b.inflow_direction[d] != 0)
+            {
+              ++nonzero;
+              if (std::abs(b.inflow_direction[d]) != 1.0 || d >= c.dim)
+                nonzero = 99;
+            }
+        if (nonzero > 1)
+          bad("Pressure boundaries",
+              "an inflow direction is one of +x, -x, +y, -y (+z, -z in 3D)");
       }
     if (!(c.end_time >= 0))
       bad("End time", "must not be negative");

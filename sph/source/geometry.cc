@@ -425,34 +425,36 @@ namespace seepfail::sph
   solver_parameters(const CaseDescription &c)
   {
     SolverParameters<dim> p;
-    p.domain_lower               = to_vec<dim>(c.domain.lower);
-    p.domain_upper               = to_vec<dim>(c.domain.upper);
-    p.gravity                    = to_vec<dim>(c.gravity);
-    p.dp                         = c.dp;
-    p.h_factor                   = c.h_factor;
-    const auto &n                = c.numerics;
-    p.background_pressure        = n.background_pressure;
-    p.density_model              = n.density_model == "continuity"
-                                     ? DensityModel::continuity
-                                     : DensityModel::continuity_with_phase_normalisation;
-    p.normalisation_interval     = n.normalisation_interval;
-    p.pressure_gradient          = n.pressure_gradient == "symmetric"
-                                     ? PressureGradient::symmetric
-                                     : PressureGradient::multiphase;
-    p.wall_condition             = n.wall_condition == "free slip"
-                                     ? WallCondition::free_slip
-                                     : WallCondition::no_slip;
-    p.beta_max                   = n.beta_max;
-    p.artificial_viscosity.alpha = n.av_alpha;
-    p.artificial_viscosity.beta  = n.av_beta;
-    p.wall_artificial_viscosity  = n.wall_artificial_viscosity;
-    p.xsph_epsilon               = n.xsph_epsilon;
-    p.variable_smoothing_length  = n.variable_smoothing_length;
-    p.laminar_viscosity          = n.laminar_viscosity;
-    p.cfl                        = n.cfl;
-    p.force_coefficient          = n.force_coefficient;
-    p.min_time_step              = n.min_time_step;
-    p.max_time_step              = n.max_time_step;
+    p.domain_lower                    = to_vec<dim>(c.domain.lower);
+    p.domain_upper                    = to_vec<dim>(c.domain.upper);
+    p.gravity                         = to_vec<dim>(c.gravity);
+    p.dp                              = c.dp;
+    p.h_factor                        = c.h_factor;
+    const auto &n                     = c.numerics;
+    p.background_pressure             = n.background_pressure;
+    p.density_model                   = n.density_model == "continuity"
+                                          ? DensityModel::continuity
+                                          : DensityModel::continuity_with_phase_normalisation;
+    p.normalisation_interval          = n.normalisation_interval;
+    p.pressure_gradient               = n.pressure_gradient == "symmetric"
+                                          ? PressureGradient::symmetric
+                                          : PressureGradient::multiphase;
+    p.wall_condition                  = n.wall_condition == "free slip"
+                                          ? WallCondition::free_slip
+                                          : WallCondition::no_slip;
+    p.beta_max                        = n.beta_max;
+    p.artificial_viscosity.alpha      = n.av_alpha;
+    p.artificial_viscosity.beta       = n.av_beta;
+    p.wall_artificial_viscosity       = n.wall_artificial_viscosity;
+    p.xsph_epsilon                    = n.xsph_epsilon;
+    p.variable_smoothing_length       = n.variable_smoothing_length;
+    p.laminar_viscosity               = n.laminar_viscosity;
+    p.cfl                             = n.cfl;
+    p.force_coefficient               = n.force_coefficient;
+    p.min_time_step                   = n.min_time_step;
+    p.max_time_step                   = n.max_time_step;
+    p.soil_artificial_viscosity.alpha = n.soil_av_alpha;
+    p.stress_filter_interval          = n.soil_stress_filter_interval;
     for (const auto &b : c.pressure_boundaries)
       {
         PressureBoundary<dim> pbnd;
@@ -474,6 +476,12 @@ namespace seepfail::sph
               else if (b.box.lower[d] >= c.domain.upper[d] - e)
                 pbnd.inflow_normal[d] = -1;
             }
+        // A layer inside the domain (a reservoir on a ground surface) names
+        // its inflow direction.
+        if (b.inflow &&
+            (b.inflow_direction[0] != 0 || b.inflow_direction[1] != 0 ||
+             b.inflow_direction[2] != 0))
+          pbnd.inflow_normal = to_vec<dim>(b.inflow_direction);
         if (pbnd.inflow_normal.squaredNorm() > 1.5)
           throw std::runtime_error(
             "SPH entry 'Pressure boundaries': an inflow box must touch the "

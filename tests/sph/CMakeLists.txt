@@ -27,3 +27,5 @@ seepfail_add_test(test_sph_consolidation LABEL validation
   SOURCES consolidation_test.cc LIBRARIES seepfail_sph)
 seepfail_add_test(test_sph_upward_seepage LABEL validation
   SOURCES upward_seepage_test.cc LIBRARIES seepfail_sph)
+seepfail_add_test(test_sph_soil_case_file LABEL validation
+  SOURCES soil_case_file_test.cc LIBRARIES seepfail_coupling)

@@ -60,6 +60,13 @@ namespace seepfail::sph
     /** @brief Pore fraction of the layer [-]: the porosity of the soil it
      *  feeds (1: free fluid). */
     double porosity = 1.0;
+    /** @brief Whether the layer feeds a soil (its porosity is then the soil
+     *  phase's n0, set by the case-file reader). */
+    bool feeds_soil = false;
+    /** @brief Explicit inflow direction (unit vector along an axis, into
+     *  the domain) for a layer inside the domain, e.g. a reservoir layer on
+     *  a ground surface; zero: the face that lies on the domain. */
+    Point3 inflow_direction{0, 0, 0};
   };
 
   /** @brief Numerical options (see SolverParameters for the meaning). */
@@ -82,6 +89,12 @@ namespace seepfail::sph
     double       max_time_step              = 1e-2; ///< [s]
     double       background_pressure        = 0.0;  ///< [Pa]
     bool         hydrostatic_initialisation = true;
+    /** Monaghan alpha between soil particles (SolverParameters::
+     *  soil_artificial_viscosity) [-]. */
+    double soil_av_alpha = 0.1;
+    /** Steps between linear MLS filters of the soil stress, 0 = never
+     *  (SolverParameters::stress_filter_interval). */
+    unsigned int soil_stress_filter_interval = 0;
   };
 
   /** @brief Everything a standalone SPH run needs. */

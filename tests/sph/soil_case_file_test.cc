@@ -1,0 +1,247 @@
+// The soil phase of the case file (subsection SPH/Soil, soil fills, soil
+// pressure layers): defaults, porosity from the relative density, the
+// geostatic column against gamma' z, and the messages of bad input.
+#include "sph_test_cases.h"
+
+#include <seepfail/coupling/case_file.h>
+
+#include <gtest/gtest.h>
+
+#include <unistd.h>
+
+#include <cmath>
+#include <fstream>
+#include <iostream>
+
+using namespace seepfail::sph;
+
+namespace
+{
+  namespace fs = std::filesystem;
+
+  fs::path
+  write_case(const std::string &name, const std::string &text)
+  {
+    const fs::path dir = fs::temp_directory_path() /
+                         ("seepfail_soil_case_" + std::to_string(::getpid()));
+    fs::create_directories(dir);
+    std::ofstream(dir / name) << text;
+    return dir / name;
+  }
+
+  std::string
+  error_of(const fs::path &file)
+  {
+    try
+      {
+        seepfail::coupling::Case c(file);
+      }
+    catch (const seepfail::coupling::CaseError &e)
+      {
+        return e.what();
+      }
+    return "";
+  }
+
+  /** The saturated column of soil_column_test.cc (L = 0.04 m, soil 0.1 m
+   *  under 0.12 m of water, dp = 5 mm) as a case file; @p soil_extra and
+   *  @p sph_extra are inserted into the Soil and SPH subsections. */
+  std::string
+  column_case(const std::string &soil_extra = "",
+              const std::string &sph_extra  = "")
+  {
+    return "set Analysis = sph\n"
+           "subsection SPH\n"
+           "  set End time = 0.1\n"
+           "  set Particle spacing = 0.005\n"
+           "  set Domain = 0,0 ; 0.04,0.156\n"
+           "  set Tank = 0,0 ; 0.04,0.156\n"
+           "  set Fill boxes = water: 0,0 ; 0.04,0.12 | soil: 0,0 ; "
+           "0.04,0.1\n" +
+           sph_extra +
+           "  subsection Water\n"
+           "    set Speed of sound = 20\n"
+           "  end\n"
+           "  subsection Soil\n"
+           "    set Hydraulic conductivity = 8.5e-5\n" +
+           soil_extra +
+           "  end\n"
+           "  subsection Numerics\n"
+           "    set Artificial viscosity alpha = 0.02\n"
+           "    set Soil stress filter interval = 20\n"
+           "  end\n"
+           "end\n";
+  }
+
+  const PhaseProperties *
+  soil_of(const CaseDescription &c)
+  {
+    for (const auto &p : c.phases)
+      if (p.is_soil())
+        return &p;
+    return nullptr;
+  }
+} // namespace
+
+TEST(SoilCaseFile, SoilFillAddsTheSoilPhaseWithTheSeedDefaults)
+{
+  const seepfail::coupling::Case c(write_case("column.prm", column_case()));
+  const auto                    *s = soil_of(c.sph());
+  ASSERT_NE(s, nullptr);
+  // P3 2.4: nu 0.3, tan phi 0.5, E0 150 MPa at p0 100 kPa, m 0.5, n0 0.4.
+  EXPECT_DOUBLE_EQ(s->soil.nu, 0.3);
+  EXPECT_DOUBLE_EQ(s->soil.tan_phi, 0.5);
+  EXPECT_DOUBLE_EQ(s->soil.E0, 150e6);
+  EXPECT_DOUBLE_EQ(s->soil.p0, 100e3);
+  EXPECT_DOUBLE_EQ(s->soil.m, 0.5);
+  EXPECT_DOUBLE_EQ(s->porosity, 0.4);
+  EXPECT_DOUBLE_EQ(s->rho0, 2650.0); // G_s rho_w
+  EXPECT_DOUBLE_EQ(s->permeability, 8.5e-5);
+  EXPECT_EQ(c.sph().numerics.soil_stress_filter_interval, 20u);
+
+  // Without a soil fill there is no soil phase (the solver stays fluid-only).
+  const seepfail::coupling::Case w(
+    write_case("water.prm",
+               "set Analysis = sph\nsubsection SPH\n  set Domain = 0,0 ; "
+               "1,1\n  set Fill boxes = water: 0,0 ; 1,0.5\nend\n"));
+  EXPECT_EQ(soil_of(w.sph()), nullptr);
+}
+
+TEST(SoilCaseFile, PorosityFromRelativeDensityOfToyouraSand)
+{
+  // DESIGN.md: e = e_max - D_r (e_max - e_min), Toyoura 0.97 / 0.60; the
+  // loose ground of P1 Table 2.1.1, D_r = 14 %: e = 0.9182, n = e/(1+e).
+  const seepfail::coupling::Case c(
+    write_case("loose.prm",
+               column_case("    set Porosity from = relative density\n"
+                           "    set Relative density = 0.14\n")));
+  const double e = 0.97 - 0.14 * (0.97 - 0.60);
+  EXPECT_NEAR(soil_of(c.sph())->porosity, e / (1 + e), 1e-12);
+}
+
+// Terzaghi's effective stress in the submerged column read from the case
+// file: the mean over the column of |sigma'_v / (gamma' z) - 1| within the
+// 2 % the programmatic column meets (soil_column_test.cc,
+// FilteredSubmergedMeanEffectiveStressWithinTwoPercent: mean 0.9 % at
+// t = 0.1 s), gamma' = (1 - n)(rho_s - rho_w) g.
+TEST(SoilCaseFile, CaseFileColumnHasGeostaticEffectiveStressWithinTwoPercent)
+{
+  const seepfail::coupling::Case c(write_case("column.prm", column_case()));
+  const auto                    &d = c.sph();
+  Solver<2>    solver(solver_parameters<2>(d), d.phases, build_particles<2>(d));
+  const double t_end = d.end_time;
+  solver.advance_to(t_end);
+  const auto  *s     = soil_of(d);
+  const double gamma = (1 - s->porosity) * (s->rho0 - 1000.0) * 9.81;
+  const double Hs = 0.1, dp = d.dp;
+  double       sum = 0, worst = 0, settling = 0;
+  int          n = 0, n_soil = 0;
+  const auto  &p = solver.particles();
+  for (std::size_t i = 0; i < p.size(); ++i)
+    {
+      if (p.kind[i] != ParticleKind::fluid || !d.phases[p.phase[i]].is_soil())
+        continue;
+      settling += p.v[i][1];
+      ++n_soil;
+      const double depth = Hs - p.x[i][1];
+      if (depth < 3 * dp || p.x[i][1] < 2 * dp)
+        continue;
+      const double e = std::abs(-p.stress[i](1, 1) / (gamma * depth) - 1);
+      sum += e;
+      worst = std::max(worst, e);
+      ++n;
+    }
+  ASSERT_GT(n, 0);
+  const double mean = sum / n;
+  settling /= n_soil;
+  std::cout << "case-file column, t = " << t_end
+            << " s: |sigma'_v/(gamma' z) - 1| mean " << 100 * mean
+            << " %, worst " << 100 * worst << " %, mean settling " << settling
+            << " m/s\n";
+  EXPECT_LT(mean, 0.02);
+  EXPECT_LT(std::abs(settling), 1e-4);
+}
+
+TEST(SoilCaseFile, PorosityOutsideItsRangeNamesTheEntryAndTheRange)
+{
+  const auto m =
+    error_of(write_case("bad_n.prm", column_case("    set Porosity = 1.2\n")));
+  EXPECT_NE(m.find("Porosity"), std::string::npos) << m;
+  EXPECT_NE(m.find("1.2"), std::string::npos) << m;
+  EXPECT_NE(m.find("bad_n.prm"), std::string::npos) << m;
+  const auto z =
+    error_of(write_case("zero_n.prm", column_case("    set Porosity = 0\n")));
+  EXPECT_NE(z.find("'Soil/Porosity'"), std::string::npos) << z;
+  EXPECT_NE(z.find("(0, 1)"), std::string::npos) << z;
+}
+
+TEST(SoilCaseFile, VoidRatiosInTheWrongOrderAreRefused)
+{
+  const auto m =
+    error_of(write_case("bad_e.prm",
+                        column_case("    set Porosity from = relative density\n"
+                                    "    set Maximum void ratio = 0.6\n"
+                                    "    set Minimum void ratio = 0.97\n")));
+  EXPECT_NE(m.find("'Soil/Minimum void ratio'"), std::string::npos) << m;
+  EXPECT_NE(m.find("below 'Maximum void ratio'"), std::string::npos) << m;
+}
+
+TEST(SoilCaseFile, NonPositiveStrengthStiffnessOrConductivityIsRefused)
+{
+  for (const auto &[entry, line] :
+       std::vector<std::pair<std::string, std::string>>{
+         {"Soil/Friction coefficient", "    set Friction coefficient = 0\n"},
+         {"Soil/Young's modulus", "    set Young's modulus = 0\n"},
+         {"Soil/Hydraulic conductivity",
+          "    set Hydraulic conductivity = 0\n"},
+         {"Soil/Poisson's ratio", "    set Poisson's ratio = 0.5\n"}})
+    {
+      const auto m = error_of(write_case("bad_soil.prm", column_case(line)));
+      EXPECT_NE(m.find("'" + entry + "'"), std::string::npos) << m;
+      EXPECT_NE(m.find("must"), std::string::npos) << m;
+    }
+  // Outside the pattern of the entry: deal.II names the entry and range.
+  const auto m = error_of(
+    write_case("bad_nu.prm", column_case("    set Poisson's ratio = 0.7\n")));
+  EXPECT_NE(m.find("Poisson's ratio"), std::string::npos) << m;
+  EXPECT_NE(m.find("0.5"), std::string::npos) << m;
+}
+
+TEST(SoilCaseFile, SoilPressureLayerOptionsAreChecked)
+{
+  // A layer marked 'soil' takes the soil's porosity and may name an inflow
+  // direction when it lies inside the domain.
+  const seepfail::coupling::Case c(write_case(
+    "layer.prm",
+    column_case("",
+                "  set Pressure boundaries = water: 0,0.1 ; 0.04,0.115 ; 0.1 ; "
+                "0:0 ; soil ; inflow -y\n")));
+  ASSERT_EQ(c.sph().pressure_boundaries.size(), 1u);
+  const auto &b = c.sph().pressure_boundaries[0];
+  EXPECT_DOUBLE_EQ(b.porosity, 0.4);
+  EXPECT_DOUBLE_EQ(b.inflow_direction[1], -1.0);
+  EXPECT_DOUBLE_EQ(
+    solver_parameters<2>(c.sph()).pressure_boundaries[0].inflow_normal[1],
+    -1.0);
+
+  const auto m = error_of(write_case(
+    "bad_dir.prm",
+    column_case("",
+                "  set Pressure boundaries = water: 0,0.1 ; 0.04,0.115 ; 0.1 ; "
+                "0:0 ; inflow down\n")));
+  EXPECT_NE(m.find("'Pressure boundaries'"), std::string::npos) << m;
+  EXPECT_NE(m.find("+x, -x, +y, -y"), std::string::npos) << m;
+  const auto o = error_of(write_case(
+    "bad_opt.prm",
+    column_case("",
+                "  set Pressure boundaries = water: 0,0.1 ; 0.04,0.115 ; 0.1 ; "
+                "0:0 ; porous\n")));
+  EXPECT_NE(o.find("unknown option 'porous'"), std::string::npos) << o;
+  const auto s = error_of(
+    write_case("no_soil.prm",
+               "set Analysis = sph\nsubsection SPH\n  set Domain = 0,0 ; "
+               "1,1\n  set Fill boxes = water: 0,0 ; 1,0.5\n"
+               "  set Pressure boundaries = water: 0,-0.1 ; 1,0 ; 0 ; 0:0 ; "
+               "soil\nend\n"));
+  EXPECT_NE(s.find("needs a soil fill"), std::string::npos) << s;
+}
