@@ -105,6 +105,14 @@ namespace seepfail::sph
     });
     // The grid's cell table must match the stored order.
     sort_particles();
+    if (has_soil)
+      {
+        // The drag's first half kick reads the pair list, its kernel
+        // values, the volumes and the soil's wave speeds of the restored
+        // state: rebuild them from it (pressures and porosities are stored).
+        continuity(0.0);
+        soil_stress(0.0);
+      }
   }
 
   template void

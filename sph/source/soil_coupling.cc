@@ -66,17 +66,14 @@ namespace seepfail::sph
         if (ps.kind[i] != ParticleKind::fluid || soil_phase[ps.phase[i]])
           continue;
         const std::uint32_t *list = nbr.data() + i * cap;
-        const Vec<dim>       xi   = ps.x[i];
+        const float         *W    = pair_w.data() + i * cap;
         double s_soil = 0, solid = 0, s_fluid = ps.m[i] / ps.rho[i] * w0;
         for (std::uint32_t q = 0; q < nbr_count[i]; ++q)
           {
             const std::uint32_t j = list[q];
-            if (ps.kind[j] != ParticleKind::fluid)
-              continue;
-            const double r2 = (xi - ps.x[j]).squaredNorm();
-            if (r2 >= 4.0 * h0 * h0)
-              continue;
-            const double vw = ps.m[j] / ps.rho[j] * K::value(std::sqrt(r2), h0);
+            if (ps.kind[j] != ParticleKind::fluid || W[q] == 0.0f)
+              continue; // not fluid, or beyond 2 h
+            const double vw = ps.m[j] / ps.rho[j] * double(W[q]);
             if (soil_phase[ps.phase[j]])
               {
                 s_soil += vw;
@@ -121,20 +118,24 @@ namespace seepfail::sph
     // Drucker-Prager update of P3 2.4.4-2.4.7.  The pore pressure at a soil
     // particle is the Shepard interpolation of the fluid and wall pressures
     // (P3 eq. 2.1.5, "substituted into Eq. (2.1.5)" of P3 2.5).
-    using K                = CubicSplineKernel<dim>;
     const std::size_t n    = ps.size();
     const double      h0   = prm.h_factor * prm.dp;
-    const double      a0   = K::alpha(1.0 / h0);
     const std::size_t cap  = nbr_cap;
     const double      pb   = prm.background_pressure;
     const double      dmin = 0.05 * prm.dp;
     soil_wave_speed.resize(n);
+    volume.resize(n);
+#pragma omp parallel for schedule(static) if (n > parallel_threshold)
+    for (std::size_t i = 0; i < n; ++i)
+      volume[i] = ps.m[i] / ps.rho[i];
 #pragma omp parallel for schedule(static) if (n > parallel_threshold)
     for (std::size_t i = 0; i < n; ++i)
       {
         if (ps.kind[i] != ParticleKind::fluid || !soil_phase[ps.phase[i]])
           continue;
         const std::uint32_t            *list = nbr.data() + i * cap;
+        const float                    *W    = pair_w.data() + i * cap;
+        const float                    *F    = pair_f.data() + i * cap;
         const Vec<dim>                  xi   = ps.x[i];
         const Vec<dim>                  vi   = ps.v[i];
         Eigen::Matrix<double, dim, dim> L =
@@ -145,14 +146,11 @@ namespace seepfail::sph
           {
             const std::uint32_t j   = list[q];
             const Vec<dim>      rij = xi - ps.x[j];
-            const double        r2  = rij.squaredNorm();
-            if (r2 >= 4.0 * h0 * h0 || r2 < 1e-24 * h0 * h0)
-              continue;
-            const double   r    = std::sqrt(r2);
-            const double   s    = r / h0;
-            const Vec<dim> grad = a0 / h0 * K::shape_derivative(s) / r * rij;
-            const double   Vj   = ps.m[j] / ps.rho[j];
-            const double   w    = a0 * K::shape(s);
+            if (W[q] == 0.0f || rij.squaredNorm() < 1e-24 * h0 * h0)
+              continue; // beyond 2 h, or coincident
+            const Vec<dim> grad = double(F[q]) * rij;
+            const double   Vj   = volume[j];
+            const double   w    = W[q];
             if (ps.kind[j] == ParticleKind::fluid)
               {
                 if (soil_phase[ps.phase[j]])
@@ -279,11 +277,8 @@ namespace seepfail::sph
     // 36): exact for a linear stress field also in a truncated kernel.  A
     // particle with a near singular G (a corner with few neighbours) keeps
     // the uncorrected sum.
-    using K               = CubicSplineKernel<dim>;
     using Mat             = Eigen::Matrix<double, dim, dim>;
     const std::size_t n   = ps.size();
-    const double      h0  = prm.h_factor * prm.dp;
-    const double      a0  = K::alpha(1.0 / h0);
     const std::size_t cap = nbr_cap;
     stress_gradient.resize(n);
 #pragma omp parallel for schedule(static) if (n > parallel_threshold)
@@ -292,24 +287,29 @@ namespace seepfail::sph
         if (ps.kind[i] != ParticleKind::fluid || !soil_phase[ps.phase[i]])
           continue;
         const std::uint32_t *list = nbr.data() + i * cap;
-        const Vec<dim>       xi   = ps.x[i];
-        const Mat si = ps.stress[i].template topLeftCorner<dim, dim>();
-        Mat       G  = Mat::Zero();
+        const float         *F    = pair_f.data() + i * cap;
+        // Only the wall continuation in soil_interactions() reads the
+        // gradient: particles with no wall particle within 2 h skip it.
+        bool by_wall = false;
+        for (std::uint32_t q = 0; q < nbr_count[i] && !by_wall; ++q)
+          by_wall = ps.kind[list[q]] == ParticleKind::wall && F[q] != 0.0f;
+        if (!by_wall)
+          continue;
+        const Vec<dim> xi = ps.x[i];
+        const Mat      si = ps.stress[i].template topLeftCorner<dim, dim>();
+        Mat            G  = Mat::Zero();
         std::array<Mat, dim> S;
         for (auto &Sk : S)
           Sk.setZero();
         for (std::uint32_t q = 0; q < nbr_count[i]; ++q)
           {
             const std::uint32_t j = list[q];
-            if (ps.kind[j] != ParticleKind::fluid || !soil_phase[ps.phase[j]])
+            // F = 0 beyond 2 h and for coincident particles.
+            if (ps.kind[j] != ParticleKind::fluid || !soil_phase[ps.phase[j]] ||
+                F[q] == 0.0f)
               continue;
-            const Vec<dim> rij = xi - ps.x[j];
-            const double   r2  = rij.squaredNorm();
-            if (r2 >= 4.0 * h0 * h0 || r2 < 1e-24 * h0 * h0)
-              continue;
-            const double   r    = std::sqrt(r2);
-            const Vec<dim> grad = a0 / h0 * K::shape_derivative(r / h0) / r *
-                                  rij * (ps.m[j] / ps.rho[j]);
+            const Vec<dim> rij  = xi - ps.x[j];
+            const Vec<dim> grad = double(F[q]) * volume[j] * rij;
             G -= grad * rij.transpose();
             const Mat ds = ps.stress[j].template topLeftCorner<dim, dim>() - si;
             for (int k = 0; k < dim; ++k)
@@ -351,11 +351,9 @@ namespace seepfail::sph
     // passes and the soil does not): a mirror particle with the stress
     // R sigma_i R, R = I - 2 n n^T, so that the shear across the wall
     // cancels (friction-free) and the normal stress pushes back.
-    using K                = CubicSplineKernel<dim>;
     using Mat              = Eigen::Matrix<double, dim, dim>;
     const std::size_t n    = ps.size();
     const double      h0   = prm.h_factor * prm.dp;
-    const double      a0   = K::alpha(1.0 / h0);
     const std::size_t cap  = nbr_cap;
     const auto        av   = prm.soil_artificial_viscosity;
     const double      dmin = 0.05 * prm.dp;
@@ -366,6 +364,7 @@ namespace seepfail::sph
         if (ps.kind[i] != ParticleKind::fluid || !soil_phase[ps.phase[i]])
           continue;
         const std::uint32_t *list  = nbr.data() + i * cap;
+        const float         *F     = pair_f.data() + i * cap;
         const Vec<dim>       xi    = ps.x[i];
         const Vec<dim>       vi    = ps.v[i];
         const double         rhoi  = ps.rho[i];
@@ -379,15 +378,13 @@ namespace seepfail::sph
         bool      wet  = false;
         for (std::uint32_t q = 0; q < nbr_count[i]; ++q)
           {
-            const std::uint32_t j   = list[q];
-            const Vec<dim>      rij = xi - ps.x[j];
-            const double        r2  = rij.squaredNorm();
-            if (r2 >= 4.0 * h0 * h0 || r2 < 1e-24 * h0 * h0)
-              continue;
-            const double   r = std::sqrt(r2);
-            const Vec<dim> grad =
-              a0 / h0 * K::shape_derivative(r / h0) / r * rij;
-            const double Vj = ps.m[j] / ps.rho[j];
+            const std::uint32_t j = list[q];
+            if (F[q] == 0.0f)
+              continue; // beyond 2 h, or coincident
+            const Vec<dim> rij  = xi - ps.x[j];
+            const double   r2   = rij.squaredNorm();
+            const Vec<dim> grad = double(F[q]) * rij;
+            const double   Vj   = volume[j];
             if (ps.kind[j] == ParticleKind::fluid)
               {
                 if (!soil_phase[ps.phase[j]])
@@ -488,27 +485,24 @@ namespace seepfail::sph
             continue;
           }
         const std::uint32_t *list = nbr.data() + i * cap;
-        const Vec<dim>       xi   = ps.x[i];
+        const float         *W    = pair_w.data() + i * cap;
         double   s_other = 0, rho_other = 0, k_sum = 0, rho_w0 = ph_i.rho0;
-        double   s_fluid = soil_i ? 0.0 : ps.m[i] / ps.rho[i] * w0;
+        double   s_fluid = soil_i ? 0.0 : volume[i] * w0;
         Vec<dim> v_sum = Vec<dim>::Zero(), a_sum = Vec<dim>::Zero();
         for (std::uint32_t q = 0; q < nbr_count[i]; ++q)
           {
             const std::uint32_t j = list[q];
-            if (ps.kind[j] != ParticleKind::fluid)
-              continue;
-            const bool   soil_j = soil_phase[ps.phase[j]];
-            const double r2     = (xi - ps.x[j]).squaredNorm();
-            if (r2 >= 4.0 * h0 * h0)
-              continue;
-            const double w  = K::value(std::sqrt(r2), h0);
-            const double vw = ps.m[j] / ps.rho[j] * w;
+            if (ps.kind[j] != ParticleKind::fluid || W[q] == 0.0f)
+              continue; // not fluid, or beyond 2 h
+            const bool soil_j = soil_phase[ps.phase[j]];
             if (soil_j == soil_i)
               {
                 if (!soil_i)
-                  s_fluid += vw;
+                  s_fluid += volume[j] * double(W[q]);
                 continue;
               }
+            const double w  = W[q];
+            const double vw = volume[j] * w;
             if (soil_i &&
                 phase_table[ps.phase[j]].model != PhaseModel::tait_water)
               continue; // no drag with a gas

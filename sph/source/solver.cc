@@ -390,7 +390,13 @@ namespace seepfail::sph
     std::uint32_t overflow = 0;
   search:
     nbr.resize(n * std::size_t(nbr_cap));
-    const std::uint32_t cap = nbr_cap;
+    if constexpr (with_soil)
+      {
+        pair_w.resize(nbr.size());
+        pair_f.resize(nbr.size());
+      }
+    const std::uint32_t           cap     = nbr_cap;
+    [[maybe_unused]] const double w_const = K::alpha(inv_h_const);
 #pragma omp parallel for schedule(dynamic, 128) \
   reduction(max                                 \
             : overflow) if (n > parallel_threshold)
@@ -427,19 +433,41 @@ namespace seepfail::sph
                 continue;
               if (count < cap)
                 list[count] = j;
-              ++count;
+              const std::uint32_t slot = count++;
               if (r2 >= 4.0 * hij * hij || r2 < 1e-24 * hij * hij)
-                continue;
-              if constexpr (with_soil)
-                if (ps.kind[j] == ParticleKind::fluid &&
-                    soil_phase[ps.phase[j]] != soil_i)
+                {
+                  // Coincident pairs (the superposed layers start on one
+                  // lattice) keep W(0) for the Shepard sums, no gradient.
+                  if constexpr (with_soil)
+                    if (slot < cap)
+                      {
+                        pair_w[i * cap + slot] =
+                          r2 < 4.0 * hij * hij
+                            ? float(w_const *
+                                    K::shape(std::sqrt(r2) * inv_h_const))
+                            : 0.0f;
+                        pair_f[i * cap + slot] = 0.0f;
+                      }
                   continue;
+                }
               const double r = std::sqrt(r2);
               double       F;
               if constexpr (variable_h)
                 F = K::derivative(r, hij) / r;
               else
                 F = dw_const * K::shape_derivative(r * inv_h_const) / r;
+              if constexpr (with_soil)
+                {
+                  if (slot < cap)
+                    {
+                      pair_w[i * cap + slot] =
+                        float(w_const * K::shape(r * inv_h_const));
+                      pair_f[i * cap + slot] = float(F);
+                    }
+                  if (ps.kind[j] == ParticleKind::fluid &&
+                      soil_phase[ps.phase[j]] != soil_i)
+                    continue;
+                }
               const Vec<dim> vij =
                 ps.kind[j] != ParticleKind::wall ? Vec<dim>(vi - ps.v[j]) : vi;
               sum += ps.m[j] / ps.rho[j] * F * vij.dot(rij);
@@ -635,6 +663,9 @@ namespace seepfail::sph
               hij = 0.5 * (hi + H[j]);
             if (r2 >= 4.0 * hij * hij)
               continue;
+            if constexpr (with_soil)
+              if (KIND[j] == ParticleKind::fluid && soil_phase[PH[j]])
+                continue; // drag in kick_with_drag()
             ++local_pairs;
             const double r     = std::sqrt(r2);
             const double inv_h = 1.0 / hij;
@@ -642,18 +673,19 @@ namespace seepfail::sph
             if constexpr (variable_h)
               alpha = K::alpha(inv_h);
             const double s = r * inv_h;
-            // F = (dW/dr)/r, so that grad_i W_ij = F r_ij.
-            const double   F    = r > 1e-12 * hij
-                                    ? alpha * inv_h * K::shape_derivative(s) / r
-                                    : 0.0;
+            // F = (dW/dr)/r, so that grad_i W_ij = F r_ij (kept from the
+            // continuity pass in a soil run).
+            double F;
+            if constexpr (with_soil)
+              F = pair_f[i * cap + q];
+            else
+              F = r > 1e-12 * hij ? alpha * inv_h * K::shape_derivative(s) / r
+                                  : 0.0;
             const Vec<dim> grad = F * rij;
             const double   h2   = hij * hij;
 
             if (KIND[j] == ParticleKind::fluid)
               {
-                if constexpr (with_soil)
-                  if (soil_phase[PH[j]])
-                    continue; // drag in kick_with_drag()
                 const Vec<dim> vij   = vi - V[j];
                 const double   vdotr = vij.dot(rij);
                 const double   rhoj  = RHO[j];

@@ -1,6 +1,8 @@
 // Mass and momentum conservation, bitwise restart, failure detection.
 #include "sph_test_cases.h"
 
+#include <seepfail/sph/drag.h>
+
 #include <gtest/gtest.h>
 
 #include <cstring>
@@ -118,6 +120,47 @@ TEST(Checkpoint, RestartReachesBitwiseTheSameState)
   EXPECT_TRUE(same_bits(a.p, b.p));
   EXPECT_TRUE(same_bits(a.id, b.id));
   EXPECT_GT(straight.diagnostics().max_speed, 0.1); // it did flow
+}
+
+// The same with a soil layer: the drag's first half kick after a restart
+// reads the pair list and kernel values, which the checkpoint does not hold.
+// A soil column 0.05 x 0.1 m under 0.02 m of water, started without its
+// geostatic stress so that it settles and the water moves.
+TEST(Checkpoint, SoilRestartReachesBitwiseTheSameState)
+{
+  CaseDescription c;
+  c.dp      = 0.005;
+  c.gravity = {0, -standard_gravity, 0};
+  c.phases  = {water(20.0), soil(1e-4)};
+  add_tank_2d(c, 0.05, 0.15);
+  FillRegion w;
+  w.box = Box{{0, 0, 0}, {0.05, 0.12, 0}};
+  FillRegion s;
+  s.phase         = "soil";
+  s.box           = Box{{0, 0, 0}, {0.05, 0.1, 0}};
+  c.fills         = {w, s};
+  const auto file = scratch_folder("soil_restart") / "state.bin";
+  Solver<2>  straight(solver_parameters<2>(c), c.phases, build_particles<2>(c));
+  for (int k = 0; k < 100; ++k)
+    straight.step();
+  {
+    Solver<2> first(solver_parameters<2>(c), c.phases, build_particles<2>(c));
+    for (int k = 0; k < 40; ++k)
+      first.step();
+    first.save_checkpoint(file);
+  }
+  Solver<2> resumed(solver_parameters<2>(c), c.phases, build_particles<2>(c));
+  resumed.load_checkpoint(file);
+  for (int k = 0; k < 60; ++k)
+    resumed.step();
+  const auto &a = straight.particles();
+  const auto &b = resumed.particles();
+  EXPECT_EQ(straight.time(), resumed.time());
+  EXPECT_TRUE(same_bits(a.x, b.x));
+  EXPECT_TRUE(same_bits(a.v, b.v));
+  EXPECT_TRUE(same_bits(a.rho, b.rho));
+  EXPECT_TRUE(same_bits(a.stress, b.stress));
+  EXPECT_GT(straight.diagnostics().max_speed, 1e-4); // it did settle
 }
 
 TEST(Checkpoint, RejectsAFileOfAnotherCase)

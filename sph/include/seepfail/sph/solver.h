@@ -334,14 +334,27 @@ namespace seepfail::sph
     [[noreturn]] void
     fail(const std::string &what, std::size_t particle) const;
 
-    SolverParameters<dim>          prm;
-    std::vector<PhaseProperties>   phase_table;
-    ParticleSet<dim>               ps;
-    CellGrid<dim>                  grid;
-    std::vector<double>            sound_speed; ///< per phase [m/s]
-    std::vector<std::uint32_t>     nbr; ///< pair list, nbr_cap per particle
-    std::vector<std::uint32_t>     nbr_count;   ///< pairs listed per particle
-    std::uint32_t                  nbr_cap = 0; ///< slots per particle
+    SolverParameters<dim>        prm;
+    std::vector<PhaseProperties> phase_table;
+    ParticleSet<dim>             ps;
+    CellGrid<dim>                grid;
+    std::vector<double>          sound_speed; ///< per phase [m/s]
+    std::vector<std::uint32_t>   nbr;       ///< pair list, nbr_cap per particle
+    std::vector<std::uint32_t>   nbr_count; ///< pairs listed per particle
+    std::uint32_t                nbr_cap = 0; ///< slots per particle
+    /** Kernel W_ij = W(r_ij, h0) and F_ij = W'(r_ij, h0) / r_ij (so that
+     *  grad_i W_ij = F_ij (x_i - x_j)) of each listed pair, slot for slot
+     *  with nbr, h0 = h_factor dp; both 0 beyond 2 h0, F = 0 for
+     *  coincident particles (the layers start on one lattice).  Filled in a
+     * soil run by the continuity pass that builds the list.  The positions stay
+     * fixed from there to the next drift, so the soil passes (porosity, stress,
+     * stress gradient, soil forces) and both half kicks of the drag read them
+     * instead of evaluating the kernel again (`seepfail bench sph`, soil
+     * block). */
+    std::vector<float> pair_w, pair_f;
+    /** V_j = m_j / rho_j of each particle for the soil passes; set by
+     *  soil_stress() once the densities of the step are final. */
+    std::vector<double>            volume;
     std::uint32_t                  next_id = 0; ///< id of the next new particle
     std::vector<double>            inflow_mass; ///< mass let in per phase [kg]
     std::vector<std::uint32_t>     fluid_before; ///< fluid prefix count
