@@ -423,6 +423,16 @@ main(int argc, char **argv)
   bench->add_option("--cells",
                     fem_options.cells,
                     "fem box3d: about this many cells (default 105000)");
+  bench
+    ->add_option("--transient",
+                 fem_options.transient_method,
+                 "fem box3d: nonlinear iteration per step, 'picard' "
+                 "(default) or 'newton'")
+    ->check(CLI::IsMember({"picard", "newton"}));
+  bench->add_option("--max-update",
+                    fem_options.max_update,
+                    "fem box3d: largest change of psi per iteration [m] "
+                    "(default 0.5, 0: none)");
   bench->add_option("--threads",
                     sph_options.threads,
                     "sph: OpenMP threads (default 2)");

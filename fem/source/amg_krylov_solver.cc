@@ -3,6 +3,7 @@
 #include <seepfail/fem/amg_krylov_solver.h>
 
 #include <algorithm>
+#include <chrono>
 #include <stdexcept>
 #include <string>
 
@@ -102,9 +103,18 @@ namespace seepfail::fem
                            PETSC_DEFAULT,
                            static_cast<PetscInt>(max_iterations)),
           "KSPSetTolerances");
+    using clock = std::chrono::steady_clock;
     if (!reuse)
-      ++n_setups;
+      {
+        ++n_setups;
+        const auto t0 = clock::now();
+        check(KSPSetUp(ksp), "KSPSetUp"); // builds the AMG hierarchy
+        setup_seconds +=
+          std::chrono::duration<double>(clock::now() - t0).count();
+      }
+    const auto t1 = clock::now();
     check(KSPSolve(ksp, b, x), "KSPSolve");
+    solve_seconds += std::chrono::duration<double>(clock::now() - t1).count();
     KSPConvergedReason reason;
     PetscInt           its;
     check(KSPGetConvergedReason(ksp, &reason), "KSPGetConvergedReason");

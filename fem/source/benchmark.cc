@@ -103,7 +103,7 @@ namespace seepfail::fem
     /// steps of 0.1 h.  Cells: 6 n^3 8^r, the (n, r) with the most
     /// refinements within 10 % of @p cells.
     SeepageParameters
-    box3d(unsigned int cells)
+    box3d(unsigned int cells, const FemBenchmarkOptions &o)
     {
       unsigned int n = 1, r = 0;
       for (int level = 4; level >= 0; --level)
@@ -170,8 +170,9 @@ namespace seepfail::fem
       // the converged step, and so the water balance, is unchanged.  1 m
       // cycles between clipped iterates here, 0.5 m and 0.25 m converge.
       // More iterations allowed, so that the step is not shrunk at 35.
-      p.solver.max_update           = 0.5;
+      p.solver.max_update           = o.max_update < 0 ? 0.5 : o.max_update;
       p.solver.max_iterations       = 100;
+      p.solver.transient_method     = o.transient_method;
       p.solver.linear_tolerance     = 1e-8;
       p.solver.amg.strong_threshold = 0.5; // 3D
       return p;
@@ -182,7 +183,7 @@ namespace seepfail::fem
     {
       const bool root = dealii::Utilities::MPI::this_mpi_process(comm) == 0;
       using clock     = std::chrono::steady_clock;
-      const auto         p  = box3d(o.cells);
+      const auto         p  = box3d(o.cells, o);
       const auto         t0 = clock::now();
       RichardsProblem<3> problem(p, comm);
       problem.setup();
@@ -201,12 +202,18 @@ namespace seepfail::fem
                  .get_triangulation()
                  .n_global_active_cells()
             << ", dofs " << problem.get_dof_handler().n_dofs() << ", steps "
-            << problem.n_steps << " (failed " << problem.n_failed_steps
-            << "), picard " << problem.total_nonlinear << ", krylov "
+            << problem.n_steps << " (failed " << problem.n_failed_steps << "), "
+            << o.transient_method << " " << problem.total_nonlinear
+            << " (steps Newton lost, taken by Picard: "
+            << problem.n_newton_fallbacks << "), krylov "
             << problem.total_linear << " in " << problem.n_linear_solves
             << " solves, setup " << t_setup << " s, run " << t_run
             << " s, water balance " << problem.water_balance().relative_error()
-            << " (inflow " << problem.water_balance().inflow << " m^3)\n";
+            << " (inflow " << problem.water_balance().inflow << " m^3)\n"
+            << "time split (rank 0): assembly " << problem.assembly_seconds
+            << " s, residuals " << problem.residual_seconds << " s, AMG setup "
+            << problem.amg_setup_seconds() << " s in " << problem.n_amg_setups()
+            << ", Krylov " << problem.krylov_seconds() << " s\n";
     }
   } // namespace
 

@@ -17,6 +17,33 @@ namespace seepfail::fem
       throw std::runtime_error("van Genuchten needs alpha > 0 and n > 1");
   }
 
+  void
+  HydraulicModel::relative_conductivity_and_slope(double  psi,
+                                                  double &kr,
+                                                  double &dkr) const
+  {
+    const double h = 1e-6 * std::max(1.0, std::abs(psi));
+    kr             = relative_conductivity(psi);
+    dkr            = (kr - relative_conductivity(psi - h)) / h;
+  }
+
+  void
+  HydraulicModel::effective_saturation_and_slope(double  psi,
+                                                 double &se,
+                                                 double &dse) const
+  {
+    se = effective_saturation(psi);
+    if (psi >= 0)
+      {
+        dse = 0;
+        return;
+      }
+    const double h = 1e-6 * std::max(1.0, std::abs(psi));
+    const double b = std::min(psi + h, 0.0);
+    dse            = (effective_saturation(b) - effective_saturation(psi - h)) /
+          (b - (psi - h));
+  }
+
   double
   VanGenuchtenMualem::effective_saturation(double psi) const
   {
@@ -28,14 +55,54 @@ namespace seepfail::fem
   double
   VanGenuchtenMualem::relative_conductivity(double psi) const
   {
+    double kr, dkr;
+    relative_conductivity_and_slope(psi, kr, dkr);
+    return kr;
+  }
+
+  void
+  VanGenuchtenMualem::relative_conductivity_and_slope(double  psi,
+                                                      double &kr,
+                                                      double &dkr) const
+  {
     if (psi >= 0)
-      return 1.0;
-    const double se = effective_saturation(psi);
-    // 1 - (1 - Se^{1/m})^m loses all digits when Se^{1/m} is tiny; use
-    // log1p/expm1 so that dry soil keeps a positive, smooth k_r.
-    const double x    = std::pow(se, 1.0 / m);
-    const double term = -std::expm1(m * std::log1p(-std::min(x, 1.0 - 1e-16)));
-    return std::max(std::pow(se, L) * term * term, min_relative_conductivity);
+      {
+        kr  = 1.0;
+        dkr = 0.0;
+        return;
+      }
+    // y = (alpha |psi|)^n, S_e = (1 + y)^-m, S_e^{1/m} = 1/(1 + y), so
+    // 1 - S_e^{1/m} = y/(1 + y) exactly: log(1 - S_e^{1/m}) = log y -
+    // log1p(y), and T = 1 - (1 - S_e^{1/m})^m by expm1, so that neither
+    // dry soil (T tiny) nor nearly saturated soil (y tiny) loses digits.
+    const double log_y   = n * std::log(alpha * -psi);
+    const double y       = std::exp(log_y);
+    const double log_1py = std::log1p(y);
+    const double T       = -std::expm1(m * (log_y - log_1py));
+    kr                   = std::exp(-m * L * log_1py) * T * T;
+    if (!(kr > min_relative_conductivity))
+      {
+        kr  = min_relative_conductivity;
+        dkr = 0.0;
+        return;
+      }
+    dkr = kr * n * m * (-L * y - 2 * (1 - T) / T) / (psi * (1 + y));
+  }
+
+  void
+  VanGenuchtenMualem::effective_saturation_and_slope(double  psi,
+                                                     double &se,
+                                                     double &dse) const
+  {
+    if (psi >= 0)
+      {
+        se  = 1.0;
+        dse = 0.0;
+        return;
+      }
+    const double y = std::pow(alpha * -psi, n);
+    se             = std::pow(1.0 + y, -m);
+    dse            = -m * n * se * y / (psi * (1 + y));
   }
 
   BrooksCorey::BrooksCorey(double air_entry_head, double lambda)

@@ -383,7 +383,7 @@ namespace seepfail::fem
     prm.declare_entry("Maximum iterations",
                       "50",
                       Integer(1),
-                      "Modified Picard iterations per step before the step "
+                      "Picard or Newton iterations per step before the step "
                       "is retried with a smaller one.");
     prm.declare_entry("Tolerance",
                       "1e-7",
@@ -403,7 +403,9 @@ namespace seepfail::fem
                       "0",
                       Double(0),
                       "Largest change of psi per Picard iteration [m]; "
-                      "larger updates are clipped (0: no clipping).");
+                      "larger updates are clipped (0: no clipping). Newton: "
+                      "the first line-search trial is shortened along the "
+                      "Newton direction so that no node moves further.");
     prm.declare_entry("Steady method",
                       "newton",
                       Selection("newton|pseudo time"),
@@ -411,6 +413,15 @@ namespace seepfail::fem
                       "solution, Newton's method with a line search on the "
                       "steady equation, falling back to pseudo time if it "
                       "fails; pseudo time: march with growing steps.");
+    prm.declare_entry("Transient method",
+                      "picard",
+                      Selection("picard|newton"),
+                      "Transient mode only: the nonlinear iteration of each "
+                      "backward Euler step. picard: modified Picard (Celia "
+                      "et al. 1990); newton: Newton's method with the exact "
+                      "Jacobian (storage dtheta/dpsi + S_s S_w and dk_r/dpsi) "
+                      "and a line search, GMRES-AMG linear solves. Both keep "
+                      "theta in the time derivative (mass-conservative).");
     prm.declare_entry("Newton forcing",
                       "1e-2",
                       Double(0, 1),
@@ -637,13 +648,14 @@ namespace seepfail::fem
     prm.leave_subsection();
 
     prm.enter_subsection("Nonlinear solver");
-    solver.max_iterations = prm.get_integer("Maximum iterations");
-    solver.tolerance      = prm.get_double("Tolerance");
-    solver.relaxation     = prm.get_double("Relaxation");
-    solver.max_update     = prm.get_double("Maximum update");
-    solver.min_capacity   = prm.get_double("Minimum moisture capacity");
-    solver.steady_method  = prm.get("Steady method");
-    solver.newton_forcing = prm.get_double("Newton forcing");
+    solver.max_iterations   = prm.get_integer("Maximum iterations");
+    solver.tolerance        = prm.get_double("Tolerance");
+    solver.relaxation       = prm.get_double("Relaxation");
+    solver.max_update       = prm.get_double("Maximum update");
+    solver.min_capacity     = prm.get_double("Minimum moisture capacity");
+    solver.steady_method    = prm.get("Steady method");
+    solver.transient_method = prm.get("Transient method");
+    solver.newton_forcing   = prm.get_double("Newton forcing");
     prm.leave_subsection();
     prm.enter_subsection("Linear solver");
     solver.linear_solver         = prm.get("Solver");

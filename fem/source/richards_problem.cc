@@ -13,6 +13,7 @@
 #include <deal.II/numerics/vector_tools.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
@@ -476,8 +477,9 @@ namespace seepfail::fem
   void
   RichardsProblem<dim>::assemble_system(double dt, double t)
   {
-    matrix = 0;
-    rhs    = 0;
+    const auto started = std::chrono::steady_clock::now();
+    matrix             = 0;
+    rhs                = 0;
     PETScWrappers::MPI::Vector load(owned, comm);
     const QGauss<dim>          q_stiff(fe.degree + 1);
     const QGaussLobatto<dim>   q_mass(fe.degree + 1);
@@ -574,12 +576,16 @@ namespace seepfail::fem
     rhs.compress(VectorOperation::add);
     load.compress(VectorOperation::add);
     neumann_load = load;
+    assembly_seconds +=
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - started)
+        .count();
   }
 
   template <int dim>
   void
   RichardsProblem<dim>::assemble_residual(double dt)
   {
+    const auto                 started = std::chrono::steady_clock::now();
     PETScWrappers::MPI::Vector r(owned, comm);
     const QGauss<dim>          q_stiff(fe.degree + 1);
     const QGaussLobatto<dim>   q_mass(fe.degree + 1);
@@ -637,6 +643,9 @@ namespace seepfail::fem
         }
     r.compress(VectorOperation::add);
     residual = r;
+    residual_seconds +=
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - started)
+        .count();
   }
 
   template <int dim>

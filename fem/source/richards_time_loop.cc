@@ -1,6 +1,6 @@
-// The Richards solver's time stepping: one modified-Picard step with its
-// active-set updates, the adaptive march to the end time or a steady state,
-// and point evaluation (see richards_problem.h).  Mesh, soils, boundary
+// The Richards solver's time stepping: one modified-Picard (or Newton) step
+// with its active-set updates, the adaptive march to the end time or a steady
+// state, and point evaluation (see richards_problem.h).  Mesh, soils, boundary
 // nodes and assembly are in richards_problem.cc.
 #include <seepfail/fem/richards_problem.h>
 
@@ -30,7 +30,33 @@ namespace seepfail::fem
       n.second.switches = 0;
     update_boundary_nodes(t_new, false);
     PETScWrappers::MPI::Vector previous(owned, comm);
-    for (unsigned int it = 1; it <= parameters.solver.max_iterations; ++it)
+    bool picard = parameters.solver.transient_method != "newton";
+    if (!picard) // steady_solver.cc, with the storage term of this step
+      {
+        stats.converged = newton_iterations(stats,
+                                            parameters.solver.tolerance,
+                                            t_new,
+                                            dt,
+                                            true);
+        // Newton lost (no descent: typically the first step onto a dry
+        // column, whose linearisation asks for metres of change): the same
+        // step by modified Picard from the start, rather than a smaller
+        // step, so that the step sequence is Picard's where Picard converges
+        // (Paniconi & Putti 1994 found Picard more robust from poor starts
+        // and Newton faster near the solution)
+        if (!stats.converged)
+          {
+            ++n_newton_fallbacks;
+            picard = true;
+            psi    = psi_old;
+            nodes  = saved;
+            for (auto &n : nodes)
+              n.second.switches = 0;
+            update_boundary_nodes(t_new, false);
+          }
+      }
+    for (unsigned int it = 1; picard && it <= parameters.solver.max_iterations;
+         ++it)
       {
         make_constraints();
         assemble_system(dt, t_new);
@@ -71,7 +97,7 @@ namespace seepfail::fem
         psi               = psi_owned;
         assemble_residual(dt);
         const unsigned int switches = update_boundary_nodes(t_new, true);
-        stats.nonlinear_iterations  = it;
+        ++stats.nonlinear_iterations;
         if (verbose && Utilities::MPI::this_mpi_process(comm) == 0)
           std::cerr << "    it " << it << ": change " << stats.last_change
                     << " m, " << switches << " switches\n";
@@ -103,7 +129,16 @@ namespace seepfail::fem
     for (double q : inflow_rate)
       total_in += q;
     balance.inflow += dt * total_in;
-    balance.storage_change += storage_change();
+    const double stored = storage_change();
+    balance.storage_change += stored;
+    if (verbose && Utilities::MPI::this_mpi_process(comm) == 0)
+      {
+        std::cerr << "[fem] balance of the step: stored " << stored
+                  << ", inflow " << dt * total_in << " (per boundary:";
+        for (double q : inflow_rate)
+          std::cerr << " " << dt * q;
+        std::cerr << ")\n";
+      }
     {
       PETScWrappers::MPI::Vector diff(owned, comm);
       diff = psi;
@@ -123,15 +158,13 @@ namespace seepfail::fem
   void
   RichardsProblem<dim>::record_boundary_inflow()
   {
-    // reaction at prescribed nodes, given flux elsewhere
+    // reaction at prescribed nodes, given flux elsewhere: also at a free
+    // node of a seepage face or reservoir that borders a flux face (the
+    // edge of a rain strip), whose row carries that face's load
     std::fill(inflow_rate.begin(), inflow_rate.end(), 0.0);
     for (const auto &[i, node] : nodes)
       if (owned.is_element(i))
-        inflow_rate[node.slot] +=
-          node.fixed ? residual[i]
-          : (node.kind == NodeKind::flux || node.kind == NodeKind::rainfall)
-            ? neumann_load[i]
-            : 0.0;
+        inflow_rate[node.slot] += node.fixed ? residual[i] : neumann_load[i];
     for (auto &q : inflow_rate)
       q = Utilities::MPI::sum(q, comm);
   }
@@ -186,8 +219,9 @@ namespace seepfail::fem
               throw std::runtime_error(
                 "FEM: the time step fell below the minimum (" +
                 std::to_string(tp.min_step) +
-                " s) at t = " + std::to_string(current_time) +
-                " s; the Picard iteration does not converge (last change " +
+                " s) at t = " + std::to_string(current_time) + " s; the " +
+                parameters.solver.transient_method +
+                " iteration does not converge (last change " +
                 std::to_string(s.last_change) + " m)");
             continue;
           }

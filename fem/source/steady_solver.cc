@@ -10,12 +10,27 @@
 // linear solves inexact with the forcing term of Eisenstat & Walker (1996,
 // SIAM J. Sci. Comput. 17(1), choice 2).  Seepage faces switch as in the
 // Picard iteration (update_boundary_nodes).
+//
+// The same Newton iteration solves a backward Euler step of the transient
+// equation (Transient method = newton) when the residual carries the
+// lumped, mass-conservative storage term of Celia, Bouloutas & Zarba
+// (1990, eq. 16: theta itself, not C dpsi/dt, in the time difference):
+//   R_i += w_i [theta(psi_i) - theta(psi_i^n)
+//               + S_s S_w(psi_i) (psi_i - psi_i^n)] / dt,
+//   J_ii += w_i [C(psi_i) + S_s S_w(psi_i)
+//                + S_s C(psi_i)/theta_s (psi_i - psi_i^n)] / dt,
+// w_i = int phi_i (nodal Gauss-Lobatto quadrature, as in the Picard
+// assembly), C = dtheta/dpsi, S_w = theta/theta_s.  Newton for the mixed
+// form with the exact Jacobian follows Paniconi & Putti (1994, Water
+// Resour. Res. 30(12):3357-3374); the line search keeps it from the
+// overshoot at fronts into dry soil that they report for the full step.
 #include <seepfail/fem/richards_problem.h>
 
 #include <deal.II/base/quadrature_lib.h>
 #include <deal.II/fe/fe_values.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <iostream>
 #include <limits>
@@ -23,19 +38,6 @@
 namespace seepfail::fem
 {
   using namespace dealii;
-
-  namespace
-  {
-    /// dk_r/dpsi by a backward difference [1/m] (models give k_r only;
-    /// backward, so that the kink at psi = 0 gives the unsaturated slope).
-    double
-    conductivity_slope(const Soil &s, double psi)
-    {
-      const double h = 1e-6 * std::max(1.0, std::abs(psi));
-      return (s.relative_conductivity(psi) - s.relative_conductivity(psi - h)) /
-             h;
-    }
-  } // namespace
 
   template <int dim>
   void
@@ -57,25 +59,32 @@ namespace seepfail::fem
 
   template <int dim>
   void
-  RichardsProblem<dim>::assemble_newton_system(bool saturated, double t)
+  RichardsProblem<dim>::assemble_newton_system(bool   saturated,
+                                               double t,
+                                               double dt)
   {
-    matrix = 0;
-    rhs    = 0;
-    PETScWrappers::MPI::Vector           load(owned, comm);
-    const QGauss<dim>                    quadrature(fe.degree + 1);
-    const QGauss<dim - 1>                q_face(fe.degree + 1);
-    FEValues<dim>                        fv(mapping,
+    const auto started   = std::chrono::steady_clock::now();
+    const bool transient = std::isfinite(dt);
+    matrix               = 0;
+    rhs                  = 0;
+    PETScWrappers::MPI::Vector load(owned, comm);
+    const QGauss<dim>          quadrature(fe.degree + 1);
+    const QGauss<dim - 1>      q_face(fe.degree + 1);
+    const QGaussLobatto<dim>   q_mass(fe.degree + 1);
+    FEValues<dim> fm(mapping, fe, q_mass, update_values | update_JxW_values);
+    std::vector<double> psi_m(q_mass.size()), psi_n(q_mass.size());
+    FEValues<dim>       fv(mapping,
                      fe,
                      quadrature,
                      update_values | update_gradients | update_JxW_values |
                        update_quadrature_points);
-    FEFaceValues<dim>                    ff(mapping,
+    FEFaceValues<dim>   ff(mapping,
                          fe,
                          q_face,
                          update_values | update_JxW_values);
-    const unsigned int                   n = fe.n_dofs_per_cell();
-    FullMatrix<double>                   A(n, n);
-    Vector<double>                       b(n), bn(n);
+    const unsigned int  n = fe.n_dofs_per_cell();
+    FullMatrix<double>  A(n, n);
+    Vector<double>      b(n), bn(n);
     std::vector<types::global_dof_index> dofs(n);
     std::vector<double>                  psi_q(quadrature.size());
     std::vector<Tensor<1, dim>>          grad_q(quadrature.size());
@@ -97,10 +106,15 @@ namespace seepfail::fem
           for (unsigned int q = 0; q < quadrature.size(); ++q)
             {
               const double beta = capillary_scale;
-              const double kr =
-                saturated ? 1.0 : s.relative_conductivity(beta * psi_q[q]);
-              const double dkr =
-                saturated ? 0.0 : beta * conductivity_slope(s, beta * psi_q[q]);
+              // (closed form for van Genuchten, else a backward difference)
+              double kr = 1.0, dkr = 0.0;
+              if (!saturated)
+                {
+                  s.model->relative_conductivity_and_slope(beta * psi_q[q],
+                                                           kr,
+                                                           dkr);
+                  dkr *= beta;
+                }
               const Tensor<1, dim> flux = K * (grad_q[q] + ez); // / k_r
               const double         src =
                 source_term ? source_term(fv.quadrature_point(q)) : 0.0;
@@ -116,6 +130,30 @@ namespace seepfail::fem
                     A(i, j) += kr * (K_grad_phi[j] * gi) * JxW +
                                gi_fluxd * fv.shape_value(j, q);
                   b(i) -= (kr * gi_flux - src * fv.shape_value(i, q)) * JxW;
+                }
+            }
+          if (transient)
+            {
+              fm.reinit(cell);
+              fm.get_function_values(psi, psi_m);
+              fm.get_function_values(psi_old, psi_n);
+              for (unsigned int q = 0; q < q_mass.size(); ++q)
+                {
+                  double th, C;
+                  s.water_content_and_capacity(psi_m[q], th, C);
+                  const double Sw      = th / s.theta_s;
+                  const double dpsi    = psi_m[q] - psi_n[q];
+                  const double storage = th - s.water_content(psi_n[q]) +
+                                         s.specific_storage * Sw * dpsi;
+                  const double d_storage =
+                    C + s.specific_storage * (Sw + C / s.theta_s * dpsi);
+                  for (unsigned int i = 0; i < n; ++i)
+                    {
+                      const double w = fm.shape_value(i, q) * fm.JxW(q) / dt;
+                      b(i) -= w * storage;
+                      for (unsigned int j = 0; j < n; ++j)
+                        A(i, j) += w * d_storage * fm.shape_value(j, q);
+                    }
                 }
             }
           for (const auto f : cell->face_indices())
@@ -142,13 +180,16 @@ namespace seepfail::fem
     rhs.compress(VectorOperation::add);
     load.compress(VectorOperation::add);
     neumann_load = load;
+    assembly_seconds +=
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - started)
+        .count();
   }
 
   template <int dim>
   double
-  RichardsProblem<dim>::steady_residual_norm()
+  RichardsProblem<dim>::residual_norm(const double dt)
   {
-    assemble_residual(std::numeric_limits<double>::infinity());
+    assemble_residual(dt);
     PETScWrappers::MPI::Vector r(owned, comm), load(owned, comm);
     r    = residual;
     load = neumann_load;
@@ -163,7 +204,7 @@ namespace seepfail::fem
   {
     const double t = current_time;
     impose_boundary_values();
-    assemble_newton_system(true, t);
+    assemble_newton_system(true, t, std::numeric_limits<double>::infinity());
     psi_owned = 0;
     stats.linear_iterations +=
       solve_linear(parameters.solver.linear_tolerance, true, false);
@@ -178,18 +219,20 @@ namespace seepfail::fem
   template <int dim>
   bool
   RichardsProblem<dim>::newton_iterations(StepStatistics &stats,
-                                          const double    tolerance)
+                                          const double    tolerance,
+                                          const double    t,
+                                          const double    dt,
+                                          const bool      reuse_first)
   {
-    const auto  &sp   = parameters.solver;
-    const double t    = current_time;
-    const bool   root = Utilities::MPI::this_mpi_process(comm) == 0;
+    const auto &sp   = parameters.solver;
+    const bool  root = Utilities::MPI::this_mpi_process(comm) == 0;
     PETScWrappers::MPI::Vector base(owned, comm), delta(owned, comm);
     double                     previous_norm = -1, last_change = 0;
     double                     eta = sp.newton_forcing;
     for (unsigned int it = 1; it <= sp.max_iterations; ++it)
       {
         impose_boundary_values();
-        assemble_newton_system(false, t);
+        assemble_newton_system(false, t, dt);
         const double norm0 = rhs.l2_norm();
         if (previous_norm > 0) // Eisenstat-Walker choice 2, safeguarded
           eta = std::clamp(std::max(0.9 * std::pow(norm0 / previous_norm, 2),
@@ -205,7 +248,8 @@ namespace seepfail::fem
         psi_owned     = 0;
         try
           {
-            stats.linear_iterations += solve_linear(eta, false, it > 1);
+            stats.linear_iterations +=
+              solve_linear(eta, false, reuse_first || it > 1);
           }
         catch (const std::exception &)
           {
@@ -213,19 +257,62 @@ namespace seepfail::fem
           }
         delta = psi_owned;
         base  = psi;
+        // With a Maximum update, each node's update is clipped to it first
+        // (a projected, node-wise limited Newton direction).  At a front
+        // into dry soil C and k_r are tiny, so the linearisation asks the
+        // wetted nodes to move by tens of metres (box3d: |dpsi| ~ 60-500 m at
+        // dt = 0.1 h); scaling the whole direction down to the limit
+        // instead left steps of 1e-3 and 100 iterations without
+        // convergence.  Node-wise limits on the Newton update are what
+        // Forsyth, Wu & Pruess (1995, Adv. Water Resour. 18(1):25-38)
+        // use for dry initial conditions.
+        unsigned int n_clipped = 0;
+        if (sp.max_update > 0)
+          {
+            PetscScalar *x;
+            PetscInt     n_local;
+            VecGetLocalSize(delta, &n_local);
+            VecGetArray(delta, &x);
+            for (PetscInt k = 0; k < n_local; ++k)
+              if (std::abs(x[k]) > sp.max_update)
+                {
+                  x[k] = std::clamp(x[k], -sp.max_update, sp.max_update);
+                  ++n_clipped;
+                }
+            VecRestoreArray(delta, &x);
+            constraints.distribute(delta);
+            n_clipped = Utilities::MPI::sum(n_clipped, comm);
+          }
         // backtracking on ||R||: halve the step until the residual drops
-        double lambda = 1, norm = 0;
+        double lambda  = 1;
+        double norm    = 0;
         bool   descent = false;
-        for (unsigned int ls = 0; ls < 6 && !descent; ++ls)
+        // A clipped direction need not descend on ||R||: while the front
+        // moves into dry soil the residual is dominated by the few wetted
+        // nodes.  Then, after two halvings, the full clipped step is taken
+        // as the clipped Picard iteration does (box3d, 13 182 cells, dt =
+        // 0.1 h: without this the first step failed at its 4th iterate and
+        // was halved; with it the step converges).
+        const unsigned int n_trials = n_clipped > 0 ? 3 : 6;
+        for (unsigned int ls = 0; ls < n_trials && !descent; ++ls)
           {
             if (ls > 0)
               lambda *= 0.5;
             psi_owned = base;
             psi_owned.add(lambda, delta);
             psi  = psi_owned;
-            norm = steady_residual_norm();
+            norm = residual_norm(dt);
             descent =
               std::isfinite(norm) && norm <= (1 - 1e-4 * lambda) * norm0;
+          }
+        if (!descent && n_clipped > 0)
+          {
+            lambda    = 1;
+            psi_owned = base;
+            psi_owned.add(lambda, delta);
+            psi     = psi_owned;
+            norm    = residual_norm(dt);
+            descent = std::isfinite(norm);
           }
         const double previous_change = last_change;
         last_change                  = lambda * delta.linfty_norm();
@@ -270,7 +357,9 @@ namespace seepfail::fem
     update_boundary_nodes(t, false);
     if (from_saturated)
       solve_saturated(stats);
-    stats.converged = newton_iterations(stats, parameters.solver.tolerance);
+    const double steady = std::numeric_limits<double>::infinity();
+    stats.converged =
+      newton_iterations(stats, parameters.solver.tolerance, t, steady, false);
 
     // Homotopy from the saturated problem when Newton alone fails (sharp
     // soils on meshes that do not resolve the capillary fringe): k_r(beta
@@ -295,7 +384,10 @@ namespace seepfail::fem
               n.second.switches = 0;
             if (newton_iterations(stats,
                                   last ? parameters.solver.tolerance
-                                       : loose_tolerance))
+                                       : loose_tolerance,
+                                  t,
+                                  steady,
+                                  false))
               {
                 beta       = capillary_scale;
                 good       = psi;
@@ -328,12 +420,18 @@ namespace seepfail::fem
 
   // The members defined in this file, for the two dimensions.
 #define SEEPFAIL_INSTANTIATE(D)                                                  \
-  template void   RichardsProblem<D>::impose_boundary_values();                  \
-  template void   RichardsProblem<D>::assemble_newton_system(bool, double);      \
-  template double RichardsProblem<D>::steady_residual_norm();                    \
+  template void           RichardsProblem<D>::impose_boundary_values();          \
+  template void           RichardsProblem<D>::assemble_newton_system(bool,       \
+                                                           double,     \
+                                                           double);    \
+  template double         RichardsProblem<D>::residual_norm(double);             \
   template StepStatistics RichardsProblem<D>::solve_steady(bool);                \
   template void           RichardsProblem<D>::solve_saturated(StepStatistics &); \
-  template bool RichardsProblem<D>::newton_iterations(StepStatistics &, double);
+  template bool RichardsProblem<D>::newton_iterations(StepStatistics &,          \
+                                                      double,                    \
+                                                      double,                    \
+                                                      double,                    \
+                                                      bool);
   SEEPFAIL_INSTANTIATE(2)
   SEEPFAIL_INSTANTIATE(3)
 #undef SEEPFAIL_INSTANTIATE

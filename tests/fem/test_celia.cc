@@ -4,7 +4,10 @@
 // initially and at the bottom, psi = -0.75 m at the top, for 24 h.  The
 // modified Picard scheme conserves mass: the water-balance error stays below
 // 1e-6 relative; the infiltrated volume converges under refinement in space and
-// time together.
+// time together.  Both transient iterations (Nonlinear solver/Transient method
+// = picard, newton) must pass the same checks with the same tolerances, and,
+// solving the same discrete equations, agree with each other to the nonlinear
+// tolerance.
 #include "fem_test_utils.h"
 
 #include <seepfail/fem/richards_problem.h>
@@ -20,13 +23,15 @@ namespace
 {
   struct CeliaResult
   {
-    double front_depth;   ///< depth of psi = -5 m below the top [m]
-    double balance_error; ///< relative
-    double inflow;        ///< cumulative [m^3 per m]
+    double        front_depth;   ///< depth of psi = -5 m below the top [m]
+    double        balance_error; ///< relative
+    double        inflow;        ///< cumulative [m^3 per m]
+    unsigned long steps;         ///< accepted time steps
+    unsigned long fallbacks;     ///< steps Newton lost and Picard took
   };
 
   CeliaResult
-  run_celia(unsigned int n_cells, double dt)
+  run_celia(unsigned int n_cells, double dt, const std::string &method)
   {
     std::ostringstream s;
     s << R"(
@@ -70,6 +75,8 @@ namespace
       subsection Nonlinear solver
         set Tolerance = 1e-10
         set Maximum iterations = 100
+        set Transient method = )"
+      << method << R"(
       end
       subsection Linear solver
         set Tolerance = 1e-13
@@ -99,18 +106,24 @@ namespace
       }
     return {front,
             problem.water_balance().relative_error(),
-            problem.water_balance().inflow};
+            problem.water_balance().inflow,
+            problem.n_steps,
+            problem.n_newton_fallbacks};
   }
 } // namespace
 
-TEST(Celia1990Infiltration, ConservesMassAndConvergesUnderRefinement)
+class Celia1990Infiltration : public testing::TestWithParam<std::string>
+{};
+
+TEST_P(Celia1990Infiltration, ConservesMassAndConvergesUnderRefinement)
 {
-  const CeliaResult coarse = run_celia(25, 1800);
-  const CeliaResult medium = run_celia(50, 900);
-  const CeliaResult fine   = run_celia(100, 450);
+  const std::string method = GetParam();
+  const CeliaResult coarse = run_celia(25, 1800, method);
+  const CeliaResult medium = run_celia(50, 900, method);
+  const CeliaResult fine   = run_celia(100, 450, method);
   for (const auto &r : {coarse, medium, fine})
     {
-      std::cout << "Celia: front depth " << r.front_depth
+      std::cout << "Celia (" << method << "): front depth " << r.front_depth
                 << " m, water balance error " << r.balance_error
                 << ", infiltrated " << r.inflow << " m^3/m\n";
       EXPECT_LT(r.balance_error, 1e-6);
@@ -128,4 +141,27 @@ TEST(Celia1990Infiltration, ConservesMassAndConvergesUnderRefinement)
             << d2 << " m^3/m (ratio " << d2 / d1 << ")\n";
   EXPECT_LT(d2, 0.5 * d1);
   EXPECT_NEAR(fine.front_depth, medium.front_depth, 1e-3);
+}
+
+INSTANTIATE_TEST_SUITE_P(TransientMethods,
+                         Celia1990Infiltration,
+                         testing::Values("picard", "newton"));
+
+TEST(Celia1990Infiltration, NewtonAndPicardSolveTheSameDiscreteSteps)
+{
+  // same mesh, same steps, same residual: the two iterations differ only by
+  // what is left of the nonlinear tolerance (1e-10 m per iterate), far below
+  // the discretisation change of the refinement test (d2 above)
+  const CeliaResult picard = run_celia(50, 900, "picard");
+  const CeliaResult newton = run_celia(50, 900, "newton");
+  std::cout << "Celia: infiltrated picard " << picard.inflow << ", newton "
+            << newton.inflow << " m^3/m, fronts " << picard.front_depth << ", "
+            << newton.front_depth << " m; steps " << picard.steps << ", "
+            << newton.steps << ", Newton lost " << newton.fallbacks
+            << " (taken by Picard)\n";
+  ASSERT_EQ(newton.steps, picard.steps);
+  // Newton itself takes at least 90 % of the steps
+  EXPECT_LE(10 * newton.fallbacks, newton.steps);
+  EXPECT_NEAR(newton.inflow, picard.inflow, 1e-6 * picard.inflow);
+  EXPECT_NEAR(newton.front_depth, picard.front_depth, 1e-5);
 }

@@ -26,6 +26,40 @@ TEST(VanGenuchtenMualem, KeepsThePositiveFloorWhenDry)
   EXPECT_GE(vg.relative_conductivity(-1e4), min_relative_conductivity);
 }
 
+TEST(VanGenuchtenMualem, ClosedFormSlopesMatchCentralDifferences)
+{
+  // the Newton Jacobian's dk_r/dpsi and dS_e/dpsi (box3d soil: alpha = 3.3
+  // 1/m, n = 4.1) against central differences of k_r and S_e, from wet to
+  // dry (k_r from ~1 to ~3e-7)
+  const VanGenuchtenMualem vg(3.3, 4.1);
+  for (const double psi : {-0.01, -0.1, -0.3, -0.6, -1.0, -1.35})
+    {
+      double kr, dkr, se, dse;
+      vg.relative_conductivity_and_slope(psi, kr, dkr);
+      vg.effective_saturation_and_slope(psi, se, dse);
+      const double h      = 1e-4 * std::abs(psi); // truncation ~1e-8 relative
+      const double dkr_fd = (vg.relative_conductivity(psi + h) -
+                             vg.relative_conductivity(psi - h)) /
+                            (2 * h);
+      const double dse_fd =
+        (vg.effective_saturation(psi + h) - vg.effective_saturation(psi - h)) /
+        (2 * h);
+      EXPECT_NEAR(kr, vg.relative_conductivity(psi), 1e-15);
+      EXPECT_NEAR(se, vg.effective_saturation(psi), 1e-15);
+      EXPECT_GT(dkr, 0) << psi;
+      EXPECT_NEAR(dkr, dkr_fd, 1e-5 * std::abs(dkr_fd)) << psi;
+      EXPECT_NEAR(dse, dse_fd, 1e-5 * std::abs(dse_fd)) << psi;
+    }
+  double kr, dkr;
+  vg.relative_conductivity_and_slope(0.2, kr, dkr);
+  EXPECT_EQ(kr, 1.0);
+  EXPECT_EQ(dkr, 0.0);
+  // at the floor of k_r (psi = -3 m here) the slope is that of the floor
+  vg.relative_conductivity_and_slope(-3.0, kr, dkr);
+  EXPECT_EQ(kr, min_relative_conductivity);
+  EXPECT_EQ(dkr, 0.0);
+}
+
 TEST(BrooksCorey, IsSaturatedAboveAirEntryAndFollowsPowerLaw)
 {
   const BrooksCorey bc(0.2, 2.0);

@@ -142,6 +142,22 @@ TEST(SeepageParameters, RejectsUnknownModelNames)
                "gardner");
 }
 
+TEST(SeepageParameters, RejectsAnUnknownTransientMethod)
+{
+  expect_error(good_soil + R"(
+    subsection Nonlinear solver
+      set Transient method = newtn
+    end)",
+               "Transient method",
+               "newtn");
+  // the allowed values are named in the message
+  const std::string m = error_of(good_soil + R"(
+    subsection Nonlinear solver
+      set Transient method = newtn
+    end)");
+  EXPECT_NE(m.find("picard|newton"), std::string::npos) << m;
+}
+
 TEST(SeepageParameters, RejectsASheetPileOffTheGrid)
 {
   expect_error(R"(

@@ -10,7 +10,12 @@
 
 using namespace seepfail::fem;
 
-TEST(RichardsProblem3D, TransientRechargeRunsAndConservesWater)
+class RichardsProblem3D : public testing::TestWithParam<std::string>
+{};
+
+// both transient iterations, with the rainfall (ponding) and reservoir
+// (seepage face) active sets of the recharge case
+TEST_P(RichardsProblem3D, TransientRechargeRunsAndConservesWater)
 {
   const auto p = test_support::parse_case(R"(
     subsection Mesh
@@ -30,6 +35,8 @@ TEST(RichardsProblem3D, TransientRechargeRunsAndConservesWater)
     end
     subsection Nonlinear solver
       set Tolerance = 1e-10
+      set Transient method = )" + GetParam() +
+                                          R"(
     end
   )");
   RichardsProblem<3> problem(p, MPI_COMM_SELF);
@@ -39,6 +46,10 @@ TEST(RichardsProblem3D, TransientRechargeRunsAndConservesWater)
   EXPECT_GT(problem.water_balance().inflow, 0);
   EXPECT_LT(problem.water_balance().relative_error(), 1e-6);
 }
+
+INSTANTIATE_TEST_SUITE_P(TransientMethods,
+                         RichardsProblem3D,
+                         testing::Values("picard", "newton"));
 
 TEST(SeepageAnalysis, WritesFieldsCsvAndKeyResults)
 {

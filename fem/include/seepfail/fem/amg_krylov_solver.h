@@ -67,7 +67,9 @@ namespace seepfail::fem
     void
     reset();
 
-    unsigned long n_setups = 0; ///< AMG hierarchies built
+    unsigned long n_setups      = 0; ///< AMG hierarchies built
+    double        setup_seconds = 0; ///< wall time of the AMG setups [s]
+    double        solve_seconds = 0; ///< wall time of the Krylov solves [s]
 
   private:
     MPI_Comm     comm;

@@ -41,6 +41,19 @@ namespace seepfail::fem
     virtual double
     relative_conductivity(double psi) const = 0;
 
+    /**
+     * @brief \f$k_r\f$ and \f$dk_r/d\psi\f$ [1/m] at @p psi [m] (the
+     *        Newton Jacobian); by default a backward difference, so that
+     *        the kink at \f$\psi = 0\f$ gives the unsaturated slope.
+     */
+    virtual void
+    relative_conductivity_and_slope(double psi, double &kr, double &dkr) const;
+
+    /** @brief \f$S_e\f$ and \f$dS_e/d\psi\f$ [1/m] at @p psi [m]; by
+     *         default a central difference (one-sided at 0). */
+    virtual void
+    effective_saturation_and_slope(double psi, double &se, double &dse) const;
+
     /** @brief Model name as written in the case file. */
     virtual std::string
     name() const = 0;
@@ -64,6 +77,18 @@ namespace seepfail::fem
     effective_saturation(double psi) const override;
     double
     relative_conductivity(double psi) const override;
+    /** @brief Closed form: with \f$y = (\alpha|\psi|)^n\f$,
+     *  \f$dk_r/d\psi = k_r\,n m\,[-L y - 2(1-T)/T] / (\psi (1+y))\f$,
+     *  \f$T = 1 - (y/(1+y))^m\f$ (differentiating the formula above). */
+    void
+    relative_conductivity_and_slope(double  psi,
+                                    double &kr,
+                                    double &dkr) const override;
+    /** @brief Closed form: \f$dS_e/d\psi = -m n S_e y / (\psi (1+y))\f$. */
+    void
+    effective_saturation_and_slope(double  psi,
+                                   double &se,
+                                   double &dse) const override;
     std::string
     name() const override
     {
@@ -197,6 +222,16 @@ namespace seepfail::fem
      *         (central difference). */
     double
     moisture_capacity(double psi) const;
+    /** @brief \f$\theta\f$ [-] and \f$C = d\theta/d\psi\f$ [1/m] from
+     *         the model's slope (closed form for van Genuchten). */
+    void
+    water_content_and_capacity(double psi, double &theta, double &C) const
+    {
+      double se, dse;
+      model->effective_saturation_and_slope(psi, se, dse);
+      theta = theta_r + (theta_s - theta_r) * se;
+      C     = (theta_s - theta_r) * dse;
+    }
     /** @brief Degree of saturation \f$S_w = \theta/\theta_s\f$ [-]. */
     double
     saturation(double psi) const

@@ -8,9 +8,11 @@
  *   \psi}{\partial t} = \nabla\cdot\bigl(K_s k_r(\psi)\nabla(\psi + z)\bigr)
  * \f]
  * (DESIGN.md §3), backward Euler in time with the modified Picard iteration
- * of Celia, Bouloutas & Zarba (1990, Water Resour. Res. 26(7)), which keeps
- * \f$\theta\f$ in the time derivative and so conserves mass; the storage
- * terms are lumped (nodal quadrature) against oscillations at sharp fronts.
+ * of Celia, Bouloutas & Zarba (1990, Water Resour. Res. 26(7)), or Newton's
+ * method with a line search (Transient method = newton; steady_solver.cc),
+ * both keeping \f$\theta\f$ in the time derivative so that mass is
+ * conserved; the storage terms are lumped (nodal quadrature) against
+ * oscillations at sharp fronts.
  * Steady states are reached by pseudo-time marching with growing steps.
  */
 #ifndef SEEPFAIL_FEM_RICHARDS_PROBLEM_H
@@ -208,7 +210,23 @@ namespace seepfail::fem
     unsigned long total_linear    = 0; ///< Krylov iterations
     unsigned long n_linear_solves = 0;
     unsigned long n_failed_steps  = 0;
-    double        last_step_size  = 0;
+    /** @brief Steps that Newton lost and modified Picard then took. */
+    unsigned long n_newton_fallbacks = 0;
+    double        last_step_size     = 0;
+    /** @brief Wall time in the matrix assemblies (Picard and Newton) and
+     *         in the residual assemblies [s] (this process). */
+    double assembly_seconds = 0, residual_seconds = 0;
+    /** @brief Wall time of the AMG setups and of the Krylov solves [s]. */
+    double
+    amg_setup_seconds() const
+    {
+      return linear_solver ? linear_solver->setup_seconds : 0;
+    }
+    double
+    krylov_seconds() const
+    {
+      return linear_solver ? linear_solver->solve_seconds : 0;
+    }
     /** @brief AMG hierarchies built so far. */
     unsigned long
     n_amg_setups() const
@@ -281,22 +299,32 @@ namespace seepfail::fem
     void
     impose_boundary_values();
     /** @brief Newton matrix and right-hand side -R at psi (k_r = 1 if
-     *         @p saturated: the linear problem) at time @p t. */
+     *         @p saturated: the linear problem) at time @p t, with the
+     *         backward Euler storage term of a step @p dt [s] from psi_old
+     *         (none if dt is infinite: the steady equation). */
     void
-    assemble_newton_system(bool saturated, double t);
+    assemble_newton_system(bool saturated, double t, double dt);
     /** @brief One saturated (linear, k_r = 1) solve from psi. */
     void
     solve_saturated(StepStatistics &stats);
-    /** @brief Newton iterations on the steady equation from psi until the
-     *         change is below @p tolerance [m]; false if lost. */
+    /** @brief Newton iterations from psi on the equation at time @p t,
+     *         steady if @p dt is infinite, else the backward Euler step of
+     *         size @p dt [s] from psi_old, until the change is below
+     *         @p tolerance [m]; false if lost.  @p reuse_first: the first
+     *         linear solve may keep an earlier AMG hierarchy. */
     bool
-    newton_iterations(StepStatistics &stats, double tolerance);
+    newton_iterations(StepStatistics &stats,
+                      double          tolerance,
+                      double          t,
+                      double          dt,
+                      bool            reuse_first);
     /** @brief Homotopy factor beta of the steady solve: k_r(beta psi) in
      *         the residuals (1 outside solve_steady()). */
     double capillary_scale = 1;
-    /** @brief ||R(psi)|| over the free rows of the steady equation. */
+    /** @brief ||R(psi)|| over the free rows of the equation (steady if
+     *         @p dt is infinite, else the backward Euler step of size dt). */
     double
-    steady_residual_norm();
+    residual_norm(double dt);
 
     dealii::parallel::distributed::Triangulation<dim> triangulation;
     dealii::FE_Q<dim>                                 fe;

@@ -154,6 +154,9 @@ namespace seepfail::fem
     /** steady mode: "newton" (from the saturated solution, line search) or
      *  "pseudo time" (marching with growing steps) */
     std::string steady_method = "newton";
+    /** transient mode: "picard" (modified Picard, Celia et al. 1990) or
+     *  "newton" (exact Jacobian, line search) for each time step */
+    std::string transient_method = "picard";
     /** largest relative tolerance of an inexact Newton solve [-] */
     double newton_forcing = 1e-2;
   };
