@@ -97,11 +97,18 @@ namespace seepfail::fem
           "KSPSetReusePreconditioner");
     check(KSPSetInitialGuessNonzero(ksp, PETSC_TRUE),
           "KSPSetInitialGuessNonzero");
+    // A kept hierarchy gets a few times the iterations of a fresh one: when
+    // it has drifted too far (Newton Jacobians at a moving front) GMRES
+    // stalls, and running it to max_iterations cost more than the rebuild
+    // (box3d, 13 182 cells: two 1000-iteration solves against 765
+    // iterations in all the converged ones)
+    const unsigned int cap =
+      reuse ? std::min(max_iterations, 4 * fresh_iters + 20) : max_iterations;
     check(KSPSetTolerances(ksp,
                            relative_tolerance,
                            1e-300,
                            PETSC_DEFAULT,
-                           static_cast<PetscInt>(max_iterations)),
+                           static_cast<PetscInt>(cap)),
           "KSPSetTolerances");
     using clock = std::chrono::steady_clock;
     if (!reuse)
@@ -128,13 +135,14 @@ namespace seepfail::fem
     if (reason < 0 && reuse)
       { // the kept hierarchy failed: once more with a fresh one
         must_rebuild = true;
-        return solve(A,
-                     x,
-                     b,
-                     relative_tolerance,
-                     max_iterations,
-                     symmetric,
-                     false);
+        // (the iterations of the failed try count too)
+        return iterations + solve(A,
+                                  x,
+                                  b,
+                                  relative_tolerance,
+                                  max_iterations,
+                                  symmetric,
+                                  false);
       }
     if (reason < 0)
       {
