@@ -1,5 +1,7 @@
 // The case file's SPH subsection, read into a plain sph::CaseDescription.
 #include <seepfail/coupling/sph_case_parameters.h>
+
+#include "sph_soil_parameters.h"
 #include <seepfail/sph/geometry.h>
 
 #include <algorithm>
@@ -157,148 +159,6 @@ namespace seepfail::coupling
       p.reference_pressure = prm.get_double("Reference pressure");
       p.viscosity          = prm.get_double("Viscosity");
       p.cohesion           = prm.get_double("Cohesion");
-      return p;
-    }
-    /** The soil phase's entries (P3 2.4, the seed's defaults). */
-    void
-    declare_soil(dealii::ParameterHandler &prm)
-    {
-      prm.declare_entry("Specific gravity",
-                        "2.65",
-                        Double(1.0, 10.0),
-                        "Grain specific gravity G_s; the grain density is "
-                        "G_s times the water density [-] (Toyoura sand "
-                        "2.65).");
-      prm.declare_entry("Porosity from",
-                        "porosity",
-                        Selection("porosity|relative density"),
-                        "Initial porosity n0: the entry 'Porosity', or from "
-                        "'Relative density' with e = e_max - D_r (e_max - "
-                        "e_min), n0 = e / (1 + e).");
-      prm.declare_entry("Porosity",
-                        "0.4",
-                        Double(0.0, 1.0),
-                        "Initial porosity n0 (P3 2.4: 0.4) [-], in (0, 1).");
-      prm.declare_entry("Relative density",
-                        "0.5",
-                        Double(0.0, 1.0),
-                        "Relative density D_r [-] (used with 'Porosity from "
-                        "= relative density').");
-      prm.declare_entry("Maximum void ratio",
-                        "0.97",
-                        Double(0.0),
-                        "e_max [-] (Toyoura sand 0.97).");
-      prm.declare_entry("Minimum void ratio",
-                        "0.60",
-                        Double(0.0),
-                        "e_min [-] (Toyoura sand 0.60), below e_max.");
-      prm.declare_entry("Hydraulic conductivity",
-                        "8.5e-5",
-                        Double(0.0),
-                        "Hydraulic conductivity k of the mixture-theory "
-                        "drag f = n^2 rho_w g / k (v_s - v_w) (P3 eqs. "
-                        "2.5.1-2.5.2) [m/s], positive (Toyoura sand 8.5e-5 "
-                        "m/s = 8.5e-3 cm/s).");
-      prm.declare_entry("Young's modulus",
-                        "150e6",
-                        Double(0.0),
-                        "E0, Young's modulus at the reference pressure, E = "
-                        "E0 (p/p0)^m (P3 eq. 2.4.4) [Pa], positive.");
-      prm.declare_entry("Reference pressure",
-                        "100e3",
-                        Double(0.0),
-                        "p0 of the stiffness law [Pa], positive.");
-      prm.declare_entry("Stiffness exponent",
-                        "0.5",
-                        Double(0.0, 1.0),
-                        "m of the stiffness law E = E0 (p/p0)^m [-].");
-      prm.declare_entry("Minimum stiffness pressure",
-                        "1e3",
-                        Double(0.0),
-                        "Mean effective pressure below which the stiffness "
-                        "law is not lowered further [Pa], positive.");
-      prm.declare_entry("Poisson's ratio",
-                        "0.3",
-                        Double(0.0, 0.5),
-                        "nu (P3 2.4: 0.3) [-], below 0.5.");
-      prm.declare_entry("Friction coefficient",
-                        "0.5",
-                        Double(0.0),
-                        "tan(phi) of the Mohr-Coulomb strength tau_f = "
-                        "sigma'_n tan(phi), zero cohesion (P3 2.4: 0.5) [-], "
-                        "positive.");
-      prm.declare_entry("Yield surface matching",
-                        "plane strain",
-                        Selection("plane strain|triaxial compression|"
-                                  "seed literal"),
-                        "How the Drucker-Prager cone is fitted to "
-                        "Mohr-Coulomb: 'plane strain' (alpha = sin phi, "
-                        "Davis 1968), 'triaxial compression', or 'seed "
-                        "literal' (alpha = tan phi).");
-    }
-
-    [[noreturn]] void
-    bad_soil(const std::string &entry,
-             const double       value,
-             const std::string &why)
-    {
-      std::ostringstream v;
-      v << value;
-      throw std::runtime_error("SPH entry 'Soil/" + entry + "' = '" + v.str() +
-                               "': " + why);
-    }
-
-    sph::PhaseProperties
-    parse_soil(dealii::ParameterHandler &prm, const double rho_water)
-    {
-      sph::PhaseProperties p;
-      p.name      = "soil";
-      p.model     = sph::PhaseModel::soil;
-      p.viscosity = 0.0;
-      p.rho0      = prm.get_double("Specific gravity") * rho_water;
-      if (prm.get("Porosity from") == "relative density")
-        {
-          const double e_max = prm.get_double("Maximum void ratio");
-          const double e_min = prm.get_double("Minimum void ratio");
-          const double D_r   = prm.get_double("Relative density");
-          if (!(e_min < e_max))
-            bad_soil("Minimum void ratio",
-                     e_min,
-                     "must lie below 'Maximum void ratio' = " +
-                       std::to_string(e_max));
-          const double e = e_max - D_r * (e_max - e_min);
-          p.porosity     = e / (1.0 + e);
-        }
-      else
-        p.porosity = prm.get_double("Porosity");
-      if (!(p.porosity > 0 && p.porosity < 1))
-        bad_soil("Porosity", p.porosity, "must lie in (0, 1)");
-      p.permeability = prm.get_double("Hydraulic conductivity");
-      if (!(p.permeability > 0))
-        bad_soil("Hydraulic conductivity",
-                 p.permeability,
-                 "must be positive [m/s]");
-      auto &s           = p.soil;
-      s.E0              = prm.get_double("Young's modulus");
-      s.p0              = prm.get_double("Reference pressure");
-      s.m               = prm.get_double("Stiffness exponent");
-      s.p_min_stiffness = prm.get_double("Minimum stiffness pressure");
-      s.nu              = prm.get_double("Poisson's ratio");
-      s.tan_phi         = prm.get_double("Friction coefficient");
-      s.matching =
-        sph::yield_matching_from_string(prm.get("Yield surface matching"));
-      if (!(s.E0 > 0))
-        bad_soil("Young's modulus", s.E0, "must be positive [Pa]");
-      if (!(s.p0 > 0))
-        bad_soil("Reference pressure", s.p0, "must be positive [Pa]");
-      if (!(s.p_min_stiffness > 0))
-        bad_soil("Minimum stiffness pressure",
-                 s.p_min_stiffness,
-                 "must be positive [Pa]");
-      if (!(s.nu < 0.5))
-        bad_soil("Poisson's ratio", s.nu, "must lie in [0, 0.5)");
-      if (!(s.tan_phi > 0))
-        bad_soil("Friction coefficient", s.tan_phi, "must be positive");
       return p;
     }
   } // namespace
@@ -496,6 +356,18 @@ namespace seepfail::coupling
                       "weight of the column above it, and each soil "
                       "particle at the geostatic effective stress "
                       "(sigma'_v from the buoyant weight, K0 = 1 - sin phi).");
+    prm.declare_entry("Initial water level",
+                      "",
+                      Anything(),
+                      "Water table [m] of the hydrostatic initialisation, "
+                      "p = rho_w g (level - z) also below a pile or a "
+                      "pressure layer; empty: from the top of each column.");
+    prm.declare_entry("Initial ground level",
+                      "",
+                      Anything(),
+                      "Ground level [m] of the geostatic soil stress "
+                      "(sigma'_v = gamma' (level - z), the soil below a pile "
+                      "tip included); empty: from the top of each column.");
     prm.declare_entry("Soil artificial viscosity alpha",
                       "0.1",
                       Double(0.0),
@@ -508,6 +380,61 @@ namespace seepfail::coupling
                       "(against the saw-tooth zero-energy mode), 0 = never; "
                       "good for ground at rest, harmful for flowing or "
                       "consolidating soil (solver.h) [-].");
+    prm.leave_subsection();
+
+    prm.enter_subsection("Failure monitor");
+    prm.declare_entry("Enable",
+                      "false",
+                      Bool(),
+                      "Watch the ground next to a sheet pile for seepage "
+                      "failure (results sph_delta_H_at_failure_m, "
+                      "sph_tip_speed_at_failure_m_per_s in summary.json, "
+                      "time series in sph_failure_monitor.csv).");
+    prm.declare_entry("Prism",
+                      "0,0 ; 1,1",
+                      Anything(),
+                      "Soil region watched, 'lower ; upper' [m]: Terzaghi's "
+                      "prism D x D/2 next to the pile on the downstream "
+                      "side.");
+    prm.declare_entry("Pile tip",
+                      "0,0",
+                      Anything(),
+                      "Tip of the sheet pile, comma separated [m].");
+    prm.declare_entry("Tip radius",
+                      "0.01",
+                      Double(0.0),
+                      "The tip speed is the largest soil speed within this "
+                      "distance of the tip [m].");
+    prm.declare_entry("Uplift threshold",
+                      "2e-3",
+                      Double(0.0),
+                      "Failure when the mean upward displacement of the "
+                      "prism's soil exceeds this [m].");
+    prm.declare_entry("Head boundary",
+                      "0",
+                      Integer(0),
+                      "Pressure boundary (0-based, in the order of "
+                      "'Pressure boundaries') that is the upstream "
+                      "reservoir: level = z_ref + p(t)/(rho_w g).");
+    prm.declare_entry("Tailwater probe",
+                      "0,0 ; 1,1",
+                      Anything(),
+                      "Box 'lower ; upper' [m], its bottom on the ground, "
+                      "whose water volume gives the tailwater level "
+                      "(bottom + count dp^2 / width); "
+                      "Delta H = reservoir level - tailwater level.");
+    prm.declare_entry("Upstream probe",
+                      "",
+                      Anything(),
+                      "Box 'lower ; upper' [m], its bottom on the ground, "
+                      "whose water volume gives the upstream level; "
+                      "empty: the head "
+                      "table of 'Head boundary'.");
+    prm.declare_entry("Stop after failure",
+                      "0.1",
+                      Double(0.0),
+                      "Simulated time the run goes on after the failure "
+                      "[s].");
     prm.leave_subsection();
 
     prm.enter_subsection("Output");
@@ -651,7 +578,8 @@ namespace seepfail::coupling
               bad("Pressure boundaries",
                   item,
                   "unknown option '" + c[o] +
-                    "' (allowed: closed, soil, inflow +x|-x|+y|-y|+z|-z)");
+                    "' (allowed: closed, soil, inflow "
+                    "+x|-x|+y|-y|+z|-z)");
           }
         b.box = box("Pressure boundaries", c[0] + ";" + c[1], d.dim);
         b.reference_level = number("Pressure boundaries", c[2]);
@@ -692,9 +620,40 @@ namespace seepfail::coupling
     n.max_time_step              = prm.get_double("Maximum time step");
     n.background_pressure        = prm.get_double("Background pressure");
     n.hydrostatic_initialisation = prm.get_bool("Hydrostatic initialisation");
+    if (!trim(prm.get("Initial water level")).empty())
+      n.initial_water_level =
+        number("Initial water level", trim(prm.get("Initial water level")));
+    if (!trim(prm.get("Initial ground level")).empty())
+      n.initial_ground_level =
+        number("Initial ground level", trim(prm.get("Initial ground level")));
     n.soil_av_alpha = prm.get_double("Soil artificial viscosity alpha");
     n.soil_stress_filter_interval =
       static_cast<unsigned>(prm.get_integer("Soil stress filter interval"));
+    prm.leave_subsection();
+
+    prm.enter_subsection("Failure monitor");
+    auto &m   = d.failure_monitor;
+    m.enabled = prm.get_bool("Enable");
+    if (m.enabled)
+      {
+        m.prism = box("Failure monitor/Prism", prm.get("Prism"), d.dim);
+        m.tip   = point("Failure monitor/Pile tip", prm.get("Pile tip"), d.dim);
+        m.tip_radius       = prm.get_double("Tip radius");
+        m.uplift_threshold = prm.get_double("Uplift threshold");
+        m.head_boundary =
+          static_cast<unsigned>(prm.get_integer("Head boundary"));
+        m.tailwater_probe = box("Failure monitor/Tailwater probe",
+                                prm.get("Tailwater probe"),
+                                d.dim);
+        m.stop_after      = prm.get_double("Stop after failure");
+        if (!trim(prm.get("Upstream probe")).empty())
+          {
+            m.upstream_probe     = box("Failure monitor/Upstream probe",
+                                   prm.get("Upstream probe"),
+                                   d.dim);
+            m.has_upstream_probe = true;
+          }
+      }
     prm.leave_subsection();
 
     prm.enter_subsection("Output");

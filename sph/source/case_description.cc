@@ -1,6 +1,7 @@
 // Validation and the standalone run of an SPH case.
 #include <seepfail/common/progress.h>
 #include <seepfail/sph/case_description.h>
+#include <seepfail/sph/failure_monitor.h>
 #include <seepfail/sph/geometry.h>
 #include <seepfail/sph/output.h>
 
@@ -9,7 +10,9 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <fstream>
 #include <iostream>
+#include <memory>
 #include <sstream>
 #include <stdexcept>
 
@@ -158,6 +161,26 @@ namespace seepfail::sph
           bad("Pressure boundaries",
               "an inflow direction is one of +x, -x, +y, -y (+z, -z in 3D)");
       }
+    if (c.failure_monitor.enabled)
+      {
+        const auto &m = c.failure_monitor;
+        if (!box_inside(m.prism, c.domain, c.dim))
+          bad("Failure monitor/Prism",
+              "box " + box_text(m.prism, c.dim) + " is not inside the domain " +
+                box_text(c.domain, c.dim));
+        if (!m.has_upstream_probe &&
+            m.head_boundary >= c.pressure_boundaries.size())
+          bad("Failure monitor/Head boundary",
+              "index " + std::to_string(m.head_boundary) + " but only " +
+                std::to_string(c.pressure_boundaries.size()) +
+                " pressure boundaries (0-based)");
+        if (!(m.uplift_threshold > 0))
+          bad("Failure monitor/Uplift threshold", "must be positive [m]");
+        if (!(m.tip_radius > 0))
+          bad("Failure monitor/Tip radius", "must be positive [m]");
+        if (!(m.stop_after >= 0))
+          bad("Failure monitor/Stop after failure", "must not be negative");
+      }
     if (!(c.end_time >= 0))
       bad("End time", "must not be negative");
     if (!(c.output_interval > 0))
@@ -211,10 +234,49 @@ namespace seepfail::sph
       run.set_result("sph_particles_total", solver.particles().size());
       run.set_result("sph_threads", omp_get_max_threads());
 
+      // Seepage-failure watch (sheet-pile cases): a row per output.
+      std::unique_ptr<FailureMonitor<dim>> monitor;
+      std::ofstream                        monitor_csv;
+      if (c.failure_monitor.enabled)
+        {
+          monitor =
+            std::make_unique<FailureMonitor<dim>>(c.failure_monitor, solver);
+          monitor_csv.open(run.file("sph_failure_monitor.csv"));
+          monitor_csv << FailureMonitor<dim>::csv_header() << "\n";
+          run.add_file("sph_failure_monitor.csv",
+                       "time series: reservoir and tailwater levels, Delta H, "
+                       "mean upward velocity and uplift of the soil prism "
+                       "next to the pile, soil speed at the pile tip");
+        }
+      auto record_failure = [&]() {
+        if (!monitor)
+          return;
+        const auto &f = monitor->at_failure();
+        run.set_result("sph_ground_failed", monitor->failed());
+        run.set_result("sph_max_tip_speed_m_per_s", monitor->max_tip_speed());
+        if (monitor->failed())
+          {
+            run.set_result("sph_failure_time_s", f.time);
+            run.set_result("sph_delta_H_at_failure_m", f.head_difference);
+            run.set_result("sph_tip_speed_at_failure_m_per_s", f.tip_speed);
+            run.set_result("sph_prism_velocity_at_failure_m_per_s",
+                           f.prism_velocity);
+          }
+      };
       auto output = [&]() {
         if (c.write_snapshots)
           snapshots.write(solver);
         table.add(solver.diagnostics());
+        if (monitor)
+          {
+            const bool before = monitor->failed();
+            const auto s      = monitor->evaluate(solver);
+            monitor_csv << FailureMonitor<dim>::csv_row(s) << "\n"
+                        << std::flush;
+            run.set_result("sph_last_delta_H_m", s.head_difference);
+            if (monitor->failed() && !before)
+              record_failure();
+          }
       };
       output();
       double next_checkpoint = c.checkpoint_interval > 0
@@ -224,6 +286,10 @@ namespace seepfail::sph
         {
           while (solver.time() < c.end_time * (1 - 1e-14))
             {
+              if (monitor && monitor->failed() &&
+                  solver.time() >= monitor->at_failure().time +
+                                     c.failure_monitor.stop_after - 1e-12)
+                break;
               const double k =
                 std::floor(solver.time() / c.output_interval + 1e-9) + 1;
               const double target = std::min(c.end_time, k * c.output_interval);
@@ -247,11 +313,13 @@ namespace seepfail::sph
         {
           progress.finish();
           table.add(solver.diagnostics());
+          record_failure();
           run.set_result("sph_failure", e.what());
           run.set_result("sph_snapshots_kept", snapshots.n_snapshots());
           throw;
         }
       progress.finish();
+      record_failure();
       solver.save_checkpoint(run.file("sph_checkpoint.bin"));
       run.add_file("sph_checkpoint.bin", "SPH restart state (end of run)");
       const auto final = solver.diagnostics();

@@ -336,6 +336,14 @@ namespace seepfail::sph
                 p_gauge = 0.5 * dp * ph.rho0 * g, rho_prev = ph.rho0;
               else
                 p_gauge += 0.5 * (rho_prev + ph.rho0) * g * (z_prev - z);
+              // A common water table: at least its head below a pile or a
+              // pressure layer, where the column above starts at the
+              // obstacle (a deeper column, a reservoir, keeps its weight).
+              if (std::isfinite(c.numerics.initial_water_level) &&
+                  ph.model == PhaseModel::tait_water)
+                p_gauge =
+                  std::max(p_gauge,
+                           ph.rho0 * g * (c.numerics.initial_water_level - z));
               ps.rho[i] = ph.density(pb + p_gauge, pb);
               if (soil_case)
                 ps.rho[i] *= ps.porosity[i]; // partial density n rho
@@ -373,6 +381,11 @@ namespace seepfail::sph
                 sigma_v = 0.5 * dp * weight;
               else
                 sigma_v += 0.5 * (weight_prev + weight) * (z_prev - z);
+              // A common ground level: the soil below a pile tip carries
+              // the overburden of its neighbours (wished-in-place pile).
+              if (std::isfinite(c.numerics.initial_ground_level))
+                sigma_v =
+                  weight * std::max(0.0, c.numerics.initial_ground_level - z);
               const double K0     = 1.0 - std::sin(std::atan(ph.soil.tan_phi));
               Tensor3      s      = -K0 * sigma_v * Tensor3::Identity();
               s(dim - 1, dim - 1) = -sigma_v;

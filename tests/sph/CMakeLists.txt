@@ -29,3 +29,5 @@ seepfail_add_test(test_sph_upward_seepage LABEL validation
   SOURCES upward_seepage_test.cc LIBRARIES seepfail_sph)
 seepfail_add_test(test_sph_soil_case_file LABEL validation
   SOURCES soil_case_file_test.cc LIBRARIES seepfail_coupling)
+seepfail_add_test(test_sph_sheet_pile LABEL validation THREADS 2
+  SOURCES sheet_pile_test.cc LIBRARIES seepfail_coupling)

@@ -13,6 +13,7 @@
 
 #include <array>
 #include <filesystem>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -89,12 +90,51 @@ namespace seepfail::sph
     double       max_time_step              = 1e-2; ///< [s]
     double       background_pressure        = 0.0;  ///< [Pa]
     bool         hydrostatic_initialisation = true;
+    /** Level of the water table [m]: the hydrostatic initialisation gives
+     *  each water particle at least rho_w g (level - z), also below
+     *  obstacles (a pile, a pressure layer) where its column starts; NaN:
+     *  from the top of each particle column only. */
+    double initial_water_level = std::numeric_limits<double>::quiet_NaN();
+    /** Ground level [m] from which the geostatic effective stress of the
+     *  soil is measured (a "wished-in-place" pile: the soil below its tip
+     *  carries the full overburden); NaN: from the top of each column. */
+    double initial_ground_level = std::numeric_limits<double>::quiet_NaN();
     /** Monaghan alpha between soil particles (SolverParameters::
      *  soil_artificial_viscosity) [-]. */
     double soil_av_alpha = 0.1;
     /** Steps between linear MLS filters of the soil stress, 0 = never
      *  (SolverParameters::stress_filter_interval). */
     unsigned int soil_stress_filter_interval = 0;
+  };
+
+  /**
+   * @brief Watch for the seepage failure of the ground next to a sheet pile
+   *        (FailureMonitor): the soil of a prism downstream of the pile, the
+   *        soil speed at the pile tip, the water-level difference.
+   */
+  struct FailureMonitorDescription
+  {
+    bool enabled = false; ///< whether the run is watched
+    /** Soil region watched: Terzaghi's prism D x D/2 downstream of the pile
+     *  (Terzaghi 1943; P1 2.4: failure within D/2 of the pile) [m]. */
+    Box    prism{};
+    Point3 tip{0, 0, 0};   ///< pile tip [m]
+    double tip_radius = 0; ///< soil within this distance of the tip [m]
+    /** Failure when the mean upward displacement of the prism's soil
+     *  exceeds this [m]. */
+    double uplift_threshold = 2e-3;
+    /** Pressure boundary (0-based, in case-file order) whose table is the
+     *  upstream reservoir: level = z_ref + p(t) / (rho_w g). */
+    unsigned int head_boundary = 0;
+    /** The water in this box, from the ground at its bottom, gives the
+     *  tailwater level: bottom + count dp^dim / horizontal area [m]. */
+    Box tailwater_probe{};
+    /** If set, the water in this box gives the upstream level the same
+     *  way, instead of the head table [m]. */
+    Box  upstream_probe{};
+    bool has_upstream_probe = false; ///< whether upstream_probe is used
+    /** Simulated time the run goes on after the failure [s]. */
+    double stop_after = 0.1;
   };
 
   /** @brief Everything a standalone SPH run needs. */
@@ -129,6 +169,8 @@ namespace seepfail::sph
     std::vector<PressureBoundaryDescription> pressure_boundaries;
     /** @brief Numerical options. */
     NumericsDescription numerics{};
+    /** @brief Seepage-failure watch (off unless enabled). */
+    FailureMonitorDescription failure_monitor{};
     /** @brief Simulated time between snapshots and diagnostics [s]. */
     double output_interval = 0.01;
     /** @brief Simulated time between checkpoints [s] (0: only at the end). */
