@@ -1,6 +1,7 @@
 // The soil phase of the case file (subsection SPH/Soil, P3 2.4-2.5).
 #include "sph_soil_parameters.h"
 
+#include <seepfail/sph/permeability.h>
 #include <seepfail/sph/soil_model.h>
 
 #include <sstream>
@@ -51,6 +52,22 @@ namespace seepfail::coupling
                       "drag f = n^2 rho_w g / k (v_s - v_w) (P3 eqs. "
                       "2.5.1-2.5.2) [m/s], positive (Toyoura sand 8.5e-5 "
                       "m/s = 8.5e-3 cm/s).");
+    prm.declare_entry("Permeability model",
+                      "constant",
+                      Selection("constant|kozeny carman|seed water content"),
+                      "How k follows the particle's state: 'constant'; "
+                      "'kozeny carman', k = k_ref (n^3/(1-n)^2) / "
+                      "(n_ref^3/(1-n_ref)^2) with k_ref the 'Hydraulic "
+                      "conductivity' at 'Permeability reference porosity' "
+                      "(Kozeny 1927, Carman 1939); 'seed water content', "
+                      "k(theta) of P3 eq. 2.8.2 for the seed's sand "
+                      "(1e-5 to 1e-2 cm/s), theta the water layer's "
+                      "volume fraction at the particle.");
+    prm.declare_entry("Permeability reference porosity",
+                      "0",
+                      Double(0.0, 1.0),
+                      "n_ref of the Kozeny-Carman law [-], in (0, 1); 0: "
+                      "the initial porosity n0.");
     prm.declare_entry("Young's modulus",
                       "150e6",
                       Double(0.0),
@@ -134,6 +151,15 @@ namespace seepfail::coupling
       bad_soil("Hydraulic conductivity",
                p.permeability,
                "must be positive [m/s]");
+    p.permeability_model =
+      sph::permeability_model_from_string(prm.get("Permeability model"));
+    p.permeability_porosity = prm.get_double("Permeability reference porosity");
+    if (!(p.permeability_porosity < 1))
+      bad_soil("Permeability reference porosity",
+               p.permeability_porosity,
+               "must lie in (0, 1), or 0 for the initial porosity");
+    if (p.permeability_porosity <= 0)
+      p.permeability_porosity = -1.0; // the initial porosity
     auto &s           = p.soil;
     s.E0              = prm.get_double("Young's modulus");
     s.p0              = prm.get_double("Reference pressure");

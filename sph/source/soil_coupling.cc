@@ -56,6 +56,33 @@ namespace seepfail::sph
             std::clamp(1.0 - ps.rho[i] / ph.rho0, n_min, 1.0 - 1e-6);
           if (initial && ps.permeability[i] <= 0)
             ps.permeability[i] = ph.permeability;
+          if (ph.permeability_model == PermeabilityModel::kozeny_carman)
+            ps.permeability[i] =
+              kozeny_carman_conductivity(ph.permeability,
+                                         ph.permeability_porosity > 0
+                                           ? ph.permeability_porosity
+                                           : ph.porosity,
+                                         ps.porosity[i]);
+          else if (ph.permeability_model ==
+                   PermeabilityModel::seed_water_content)
+            {
+              // Volumetric water content at the soil particle: the water
+              // layer's partial density there (a kernel sum, not a Shepard
+              // average, so that a partly filled pore space counts as such)
+              // over the water's true density; P3 eq. 2.8.2 gives k.
+              const std::uint32_t *list  = nbr.data() + i * cap;
+              const float         *W     = pair_w.data() + i * cap;
+              double               theta = 0;
+              for (std::uint32_t q = 0; q < nbr_count[i]; ++q)
+                {
+                  const std::uint32_t j = list[q];
+                  if (ps.kind[j] == ParticleKind::fluid &&
+                      phase_table[ps.phase[j]].model == PhaseModel::tait_water)
+                    theta +=
+                      ps.m[j] * double(W[q]) / phase_table[ps.phase[j]].rho0;
+                }
+              ps.permeability[i] = seed_unsaturated_conductivity(theta);
+            }
         }
         // Pore fluid: n = 1 - chi * (Shepard solidity of the soil neighbours),
         // chi = min(1, soil coverage / (0.9 fluid coverage)); P3 eq. 2.1.5 with

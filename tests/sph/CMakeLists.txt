@@ -31,3 +31,5 @@ seepfail_add_test(test_sph_soil_case_file LABEL validation
   SOURCES soil_case_file_test.cc LIBRARIES seepfail_coupling)
 seepfail_add_test(test_sph_sheet_pile LABEL validation THREADS 2
   SOURCES sheet_pile_test.cc LIBRARIES seepfail_coupling)
+seepfail_add_test(test_sph_permeability LABEL unit
+  SOURCES permeability_test.cc LIBRARIES seepfail_coupling)

@@ -54,6 +54,7 @@
 
 #include <seepfail/sph/drag.h>
 #include <seepfail/sph/kernel.h>
+#include <seepfail/sph/permeability.h>
 
 #include <gtest/gtest.h>
 
@@ -84,8 +85,12 @@ namespace
   constexpr double rho_w = 1000.0;
   constexpr double g     = standard_gravity; // the drag's g (drag.h)
 
+  /** @p kc_porosity > 0: Kozeny-Carman with @p k at that porosity
+   *  (permeability.h), so the column's k is that law at n0. */
   DarcyResult
-  run_darcy_column(const double k, const double t_end)
+  run_darcy_column(const double k,
+                   const double t_end,
+                   const double kc_porosity = -1.0)
   {
     const double    L = 0.1, H = 0.1, i_grad = 0.5, p_top = 500.0;
     CaseDescription c;
@@ -93,10 +98,17 @@ namespace
     c.gravity       = {0, -g, 0};
     c.phases        = {water(20.0), soil(k)};
     const double n0 = c.phases[1].porosity;
-    const double t  = c.wall_layers * c.dp + 1e-9;
-    c.domain        = Box{{0, 0, 0}, {L, H, 0}};
-    c.wall_boxes    = {Box{{-t, -t, 0}, {0, H + t, 0}},
-                       Box{{L, -t, 0}, {L + t, H + t, 0}}};
+    if (kc_porosity > 0)
+      {
+        c.phases[1].permeability_model    = PermeabilityModel::kozeny_carman;
+        c.phases[1].permeability_porosity = kc_porosity;
+      }
+    const double k_column =
+      kc_porosity > 0 ? kozeny_carman_conductivity(k, kc_porosity, n0) : k;
+    const double t = c.wall_layers * c.dp + 1e-9;
+    c.domain       = Box{{0, 0, 0}, {L, H, 0}};
+    c.wall_boxes   = {Box{{-t, -t, 0}, {0, H + t, 0}},
+                      Box{{L, -t, 0}, {L + t, H + t, 0}}};
     for (const bool top : {false, true})
       {
         PressureBoundaryDescription b;
@@ -148,7 +160,7 @@ namespace
     const auto  t0 = std::chrono::steady_clock::now();
     Solver<2>   s(prm, c.phases, ps);
     DarcyResult r;
-    r.q_darcy              = k * i_grad;
+    r.q_darcy              = k_column * i_grad;
     double       q_sum     = 0;
     long         n_samples = 0;
     const double h0        = c.h_factor * c.dp;
@@ -256,6 +268,18 @@ TEST(DarcyColumn, DISABLED_SeepageIsKTimesGradientWithinThreePercentAtK1em4)
 TEST(DarcyColumn, DISABLED_SeepageIsKTimesGradientWithinThreePercentAtK1em10)
 {
   check_darcy(1e-10);
+}
+
+// The drag reads each soil particle's own conductivity: Kozeny-Carman with
+// k_ref = 1e-7 m/s at n_ref = 0.35 gives the column (n0 = 0.4) k = 1.75187
+// k_ref (permeability_test.cc), and the seepage must follow that k, not
+// k_ref.  Measured: -0.83 % of k i = 8.76e-8 m/s (constant k = 1e-7 m/s:
+// -1.68 %).
+TEST(DarcyColumn, SeepageFollowsTheKozenyCarmanConductivity)
+{
+  const auto r = run_darcy_column(1e-7, 0.05, 0.35);
+  EXPECT_NEAR(r.q_darcy / (1.75187e-7 * 0.5), 1.0, 1e-5);
+  EXPECT_NEAR(r.q_measured / r.q_darcy, 1.0, 0.03);
 }
 
 // The part of the target that holds for all three k: no drag limit on the

@@ -12,6 +12,7 @@
 #ifndef SEEPFAIL_SPH_MATERIALS_H
 #define SEEPFAIL_SPH_MATERIALS_H
 
+#include <seepfail/sph/permeability.h>
 #include <seepfail/sph/soil_model.h>
 
 #include <cmath>
@@ -125,6 +126,11 @@ namespace seepfail::sph
     SoilParameters soil{};                ///< skeleton (P3 2.4.4-2.4.7)
     double         porosity     = 0.4;    ///< initial porosity n0 [-] (P3 2.4)
     double         permeability = 8.5e-5; ///< hydraulic conductivity k [m/s]
+    /** How k follows the particle's state (permeability.h); for
+     *  Kozeny-Carman, @p permeability is k at porosity
+     *  @p permeability_porosity (<= 0: at the initial porosity). */
+    PermeabilityModel permeability_model    = PermeabilityModel::constant;
+    double            permeability_porosity = -1.0; ///< n_ref [-]
     ///@}
 
     /** @brief Whether this phase is a soil skeleton. */
