@@ -9,7 +9,7 @@ namespace seepfail::sph
 {
   namespace
   {
-    constexpr char magic[16] = "SEEPFAIL-SPH-C2";
+    constexpr char magic[16] = "SEEPFAIL-SPH-C3"; // C3: rain state
 
     template <typename T>
     void
@@ -45,6 +45,12 @@ namespace seepfail::sph
       put(out, std::uint64_t(inflow_mass.size()));
       for (const double m : inflow_mass)
         put(out, m);
+      // Rain fallen but not yet released, per rainfall, and its totals.
+      put(out, std::uint64_t(rain_depth.size()));
+      for (const double d : rain_depth)
+        put(out, d);
+      put(out, rain_mass);
+      put(out, rain_rejected_mass);
       particles.for_each_array([&](auto &array) {
         using T = typename std::decay_t<decltype(array)>::value_type;
         put(out, std::uint64_t(array.size()));
@@ -89,6 +95,16 @@ namespace seepfail::sph
                                "' has another phase table");
     for (auto &m : inflow_mass)
       get(in, m, file);
+    std::uint64_t n_rain;
+    get(in, n_rain, file);
+    if (n_rain > prm.rainfalls.size())
+      throw std::runtime_error("checkpoint '" + file.string() +
+                               "' has other rainfalls");
+    rain_depth.assign(prm.rainfalls.size(), 0.0);
+    for (std::uint64_t r = 0; r < n_rain; ++r)
+      get(in, rain_depth[r], file);
+    get(in, rain_mass, file);
+    get(in, rain_rejected_mass, file);
     ps.for_each_array([&](auto &array) {
       using T = typename std::decay_t<decltype(array)>::value_type;
       std::uint64_t size;

@@ -893,6 +893,8 @@ namespace seepfail::sph
     t += step_dt;
     ++steps;
     open_boundaries();
+    if (!prm.rainfalls.empty())
+      rainfall(step_dt);
     n = ps.size();
     check_state("the drift");
     const double t1 = now();
@@ -984,7 +986,9 @@ namespace seepfail::sph
     d.dt   = dt;
     d.phase_mass.assign(phase_table.size(), 0.0);
     d.phase_count.assign(phase_table.size(), 0);
-    d.inflow_mass = inflow_mass;
+    d.inflow_mass        = inflow_mass;
+    d.rain_mass          = rain_mass;
+    d.rain_rejected_mass = rain_rejected_mass;
     for (std::size_t i = 0; i < ps.size(); ++i)
       {
         if (ps.kind[i] != ParticleKind::fluid)

@@ -81,6 +81,34 @@ namespace seepfail::sph
     pressure_at(double t) const;
   };
 
+  /**
+   * @brief Rainfall onto a free surface as an inflow of water particles
+   *        (issue 5; the seed's dike with rainfall, P2).  Over the
+   *        horizontal extent [lower, upper] (the vertical components are
+   *        ignored) rain of @p intensity (depth per time) falls; each time
+   *        the depth fallen since the last row reaches dp, one row (2D) or
+   *        layer (3D) of particles, one per dp cell of the extent, mass rho0
+   *        dp^dim each, joins the surface: one spacing above the highest
+   *        fluid or soil particle of its cell, with that particle's
+   *        velocity, or at @p release_height over an empty cell.  (Drops
+   *        released at rest higher up landed as a loose foam that the
+   *        continuity density kept: half the particles per height, the
+   *        pool's centroid 10 % high, rainfall_test.cc.)  A drop whose place
+   *        would lie above @p release_height (ponded water) is not released
+   *        and counted as rejected mass.
+   */
+  template <int dim>
+  struct Rainfall
+  {
+    Vec<dim>     lower          = Vec<dim>::Zero(); ///< extent corner [m]
+    Vec<dim>     upper          = Vec<dim>::Zero(); ///< extent corner [m]
+    double       release_height = 0;                ///< [m]
+    double       intensity      = 0;                ///< [m/s] of water depth
+    double       start          = 0;                ///< [s]
+    double       end            = 1e300;            ///< [s]
+    std::uint8_t phase          = 0;                ///< a water phase
+  };
+
   /** @brief Numerical parameters of the solver (immutable during a run). */
   template <int dim>
   struct SolverParameters
@@ -131,6 +159,7 @@ namespace seepfail::sph
      *  cells of h, 125 in 3D, fewer candidate pairs). */
     unsigned int                       cells_per_support = 2;
     std::vector<PressureBoundary<dim>> pressure_boundaries;
+    std::vector<Rainfall<dim>>         rainfalls; ///< rain (rainfall.cc)
   };
 
   /** @brief Wall time of the parts of a step, accumulated [s]. */
@@ -154,10 +183,12 @@ namespace seepfail::sph
     std::vector<double>      phase_mass;  ///< mass per phase [kg]
     std::vector<std::size_t> phase_count; ///< particles per phase
     std::vector<double>      inflow_mass; ///< mass let in per phase [kg]
-    Vec<dim>                 momentum          = Vec<dim>::Zero(); ///< [kg m/s]
-    double                   kinetic_energy    = 0;                ///< [J]
-    double                   max_speed         = 0;                ///< [m/s]
-    double                   max_density_error = 0; ///< max |rho/rho0 - 1| [-]
+    double   rain_mass          = 0; ///< rain released (in inflow_mass) [kg]
+    double   rain_rejected_mass = 0; ///< rain not released, site occupied [kg]
+    Vec<dim> momentum           = Vec<dim>::Zero(); ///< [kg m/s]
+    double   kinetic_energy     = 0;                ///< [J]
+    double   max_speed          = 0;                ///< [m/s]
+    double   max_density_error  = 0;                ///< max |rho/rho0 - 1| [-]
   };
 
   /**
@@ -329,6 +360,9 @@ namespace seepfail::sph
     check_state(const char *stage) const;
     void
     open_boundaries();
+    /** Release the rows of rain due in this step (rainfall.cc). */
+    void
+    rainfall(double step_dt);
     const Vec<dim> *
     inflow_normal_of(std::size_t i) const;
     [[noreturn]] void
@@ -354,9 +388,11 @@ namespace seepfail::sph
     std::vector<float> pair_w, pair_f;
     /** V_j = m_j / rho_j of each particle for the soil passes; set by
      *  soil_stress() once the densities of the step are final. */
-    std::vector<double>            volume;
-    std::uint32_t                  next_id = 0; ///< id of the next new particle
-    std::vector<double>            inflow_mass; ///< mass let in per phase [kg]
+    std::vector<double> volume;
+    std::uint32_t       next_id = 0; ///< id of the next new particle
+    std::vector<double> inflow_mass; ///< mass let in per phase [kg]
+    std::vector<double> rain_depth;  ///< per rainfall: fallen, not released [m]
+    double              rain_mass = 0, rain_rejected_mass = 0; ///< [kg]
     std::vector<std::uint32_t>     fluid_before; ///< fluid prefix count
     double                         t     = 0;
     double                         dt    = 0;
