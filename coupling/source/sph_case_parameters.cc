@@ -241,6 +241,16 @@ namespace seepfail::coupling
                       Integer(1, 10),
                       "Layers of dummy particles; they must cover the "
                       "kernel support 2h.");
+    prm.declare_entry("Rainfall",
+                      "",
+                      Anything(),
+                      "Rain onto the free surface as an inflow of water "
+                      "particles, separated by '|': 'water: lower ; upper ; "
+                      "intensity [mm/h] [; start [s] ; end [s]]'.  The box "
+                      "gives the horizontal extent; its top is the release "
+                      "height, above any level the water may reach.  Each dp "
+                      "of rain adds one particle per dp cell of the extent, "
+                      "on top of the water or ground there.");
     prm.declare_entry("Pressure boundaries",
                       "",
                       Anything(),
@@ -536,6 +546,26 @@ namespace seepfail::coupling
         for (const auto &v : split(item, ';'))
           line.push_back(point("Wall polylines", v, 2));
         d.wall_polylines.push_back(line);
+      }
+    for (const auto &item : split(prm.get("Rainfall"), '|'))
+      {
+        const auto [phase, rest] = tagged("Rainfall", item);
+        const auto c             = split(rest, ';');
+        if (c.size() != 3 && c.size() != 5)
+          bad("Rainfall",
+              item,
+              "expected 'phase: lower ; upper ; intensity [mm/h]' and "
+              "optionally '; start [s] ; end [s]'");
+        sph::RainfallDescription r;
+        r.phase     = phase;
+        r.box       = box("Rainfall", c[0] + ";" + c[1], d.dim);
+        r.intensity = number("Rainfall", c[2]) * 1e-3 / 3600.0; // mm/h
+        if (c.size() == 5)
+          {
+            r.start = number("Rainfall", c[3]);
+            r.end   = number("Rainfall", c[4]);
+          }
+        d.rainfalls.push_back(r);
       }
     for (const auto &item : split(prm.get("Pressure boundaries"), '|'))
       {

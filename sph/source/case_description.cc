@@ -181,6 +181,23 @@ namespace seepfail::sph
         if (!(m.stop_after >= 0))
           bad("Failure monitor/Stop after failure", "must not be negative");
       }
+    for (const auto &r : c.rainfalls)
+      {
+        if (!box_inside(r.box, c.domain, c.dim))
+          bad("Rainfall",
+              "box " + box_text(r.box, c.dim) + " is not inside the domain " +
+                box_text(c.domain, c.dim));
+        if (!(r.intensity > 0))
+          bad("Rainfall", "the intensity must be positive");
+        if (!(r.end > r.start))
+          bad("Rainfall", "the end time must follow the start time");
+        bool water = false;
+        for (const auto &p : c.phases)
+          water =
+            water || (p.name == r.phase && p.model == PhaseModel::tait_water);
+        if (!water)
+          bad("Rainfall", "phase '" + r.phase + "' is not a water phase");
+      }
     if (!(c.end_time >= 0))
       bad("End time", "must not be negative");
     if (!(c.output_interval > 0))
@@ -341,6 +358,11 @@ namespace seepfail::sph
       for (const double m : final.inflow_mass)
         inflow += m;
       run.set_result("sph_inflow_mass_kg", inflow);
+      if (!c.rainfalls.empty())
+        {
+          run.set_result("sph_rain_mass_kg", final.rain_mass);
+          run.set_result("sph_rain_rejected_mass_kg", final.rain_rejected_mass);
+        }
       run.set_result("sph_max_speed_m_per_s", final.max_speed);
       run.set_result("sph_max_density_error", final.max_density_error);
       run.set_result("sph_particle_steps_per_s",

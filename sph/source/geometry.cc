@@ -501,6 +501,18 @@ namespace seepfail::sph
             "domain on one face only");
         p.pressure_boundaries.push_back(pbnd);
       }
+    for (const auto &r : c.rainfalls)
+      {
+        Rainfall<dim> rain;
+        rain.lower          = to_vec<dim>(r.box.lower);
+        rain.upper          = to_vec<dim>(r.box.upper);
+        rain.release_height = r.box.upper[dim - 1];
+        rain.intensity      = r.intensity;
+        rain.start          = r.start;
+        rain.end            = r.end;
+        rain.phase          = phase_index(c, r.phase, "Rainfall");
+        p.rainfalls.push_back(rain);
+      }
     return p;
   }
 

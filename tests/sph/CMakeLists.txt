@@ -34,4 +34,4 @@ seepfail_add_test(test_sph_sheet_pile LABEL validation THREADS 2
 seepfail_add_test(test_sph_permeability LABEL unit
   SOURCES permeability_test.cc LIBRARIES seepfail_coupling)
 seepfail_add_test(test_sph_rainfall LABEL validation
-  SOURCES rainfall_test.cc LIBRARIES seepfail_sph)
+  SOURCES rainfall_test.cc LIBRARIES seepfail_coupling)

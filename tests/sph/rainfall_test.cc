@@ -19,9 +19,14 @@
 
 #include "sph_test_cases.h"
 
+#include <seepfail/coupling/case_file.h>
+
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
 #include <cmath>
+#include <fstream>
 #include <iostream>
 
 using namespace seepfail::sph;
@@ -45,8 +50,8 @@ namespace
     c.numerics.av_alpha = 0.1;
     auto        prm     = solver_parameters<2>(c);
     Rainfall<2> rain;
-    rain.lower          = Vec<2>(0.0, 0.0);
-    rain.upper          = Vec<2>(L, 0.0);
+    rain.lower          = seepfail::sph::Vec<2>(0.0, 0.0);
+    rain.upper          = seepfail::sph::Vec<2>(L, 0.0);
     rain.release_height = release_height;
     rain.intensity      = intensity;
     rain.end            = 0.52;
@@ -112,4 +117,67 @@ TEST(Rainfall, PondedSitesAreRejectedAndReported)
   EXPECT_EQ(end.phase_count[0], start.phase_count[0]);
   EXPECT_EQ(end.rain_mass, 0.0);
   EXPECT_NEAR(end.rain_rejected_mass, 2 * 40 * rho * dp * dp, 1e-9);
+}
+
+namespace
+{
+  std::filesystem::path
+  rain_case(const std::string &name, const std::string &rain)
+  {
+    const auto dir = std::filesystem::temp_directory_path() /
+                     ("seepfail_rain_" + std::to_string(::getpid()));
+    std::filesystem::create_directories(dir);
+    std::ofstream(dir / name) << "set Analysis = sph\n"
+                                 "subsection SPH\n"
+                                 "  set Particle spacing = 0.005\n"
+                                 "  set Domain = 0,0 ; 0.2,0.2\n"
+                                 "  set Tank = 0,0 ; 0.2,0.2\n"
+                                 "  set Fill boxes = water: 0,0 ; 0.2,0.05\n"
+                                 "  set Rainfall = "
+                              << rain << "\nend\n";
+    return dir / name;
+  }
+
+  std::string
+  error_of(const std::filesystem::path &file)
+  {
+    try
+      {
+        seepfail::coupling::Case c(file);
+        seepfail::sph::validate(c.sph());
+      }
+    catch (const std::exception &e)
+      {
+        return e.what();
+      }
+    return "";
+  }
+} // namespace
+
+// The case-file entry: intensity in mm/h (180 000 mm/h = 0.05 m/s), the
+// box's top as the release height, optional start and end; bad items are
+// refused naming the entry.
+TEST(Rainfall, CaseFileEntry)
+{
+  const seepfail::coupling::Case c(
+    rain_case("rain.prm", "water: 0,0 ; 0.2,0.1 ; 180000 ; 0 ; 0.52"));
+  ASSERT_EQ(c.sph().rainfalls.size(), 1u);
+  const auto prm = solver_parameters<2>(c.sph());
+  ASSERT_EQ(prm.rainfalls.size(), 1u);
+  EXPECT_NEAR(prm.rainfalls[0].intensity, 0.05, 1e-15);
+  EXPECT_DOUBLE_EQ(prm.rainfalls[0].release_height, 0.1);
+  EXPECT_DOUBLE_EQ(prm.rainfalls[0].end, 0.52);
+  EXPECT_EQ(error_of(rain_case("ok.prm", "water: 0,0 ; 0.2,0.1 ; 50")), "");
+
+  for (const auto &[item, what] :
+       std::vector<std::pair<std::string, std::string>>{
+         {"water: 0,0 ; 0.2,0.1", "expected"},
+         {"water: 0,0 ; 0.2,0.3 ; 50", "not inside the domain"},
+         {"water: 0,0 ; 0.2,0.1 ; -5", "positive"},
+         {"water: 0,0 ; 0.2,0.1 ; 50 ; 2 ; 1", "end time"}})
+    {
+      const auto m = error_of(rain_case("bad.prm", item));
+      EXPECT_NE(m.find("Rainfall"), std::string::npos) << item << ": " << m;
+      EXPECT_NE(m.find(what), std::string::npos) << item << ": " << m;
+    }
 }

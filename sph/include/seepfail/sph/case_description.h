@@ -70,6 +70,16 @@ namespace seepfail::sph
     Point3 inflow_direction{0, 0, 0};
   };
 
+  /** @brief Rainfall of the case file (see Rainfall in solver.h). */
+  struct RainfallDescription
+  {
+    Box         box{};             ///< horizontal extent; top = release height
+    double      intensity = 0;     ///< [m/s] of water depth
+    double      start     = 0;     ///< [s]
+    double      end       = 1e300; ///< [s]
+    std::string phase     = "water";
+  };
+
   /** @brief Numerical options (see SolverParameters for the meaning). */
   struct NumericsDescription
   {
@@ -167,6 +177,7 @@ namespace seepfail::sph
     unsigned int wall_layers = 3;
     /** @brief Open pressure boundaries. */
     std::vector<PressureBoundaryDescription> pressure_boundaries;
+    std::vector<RainfallDescription>         rainfalls; ///< rain
     /** @brief Numerical options. */
     NumericsDescription numerics{};
     /** @brief Seepage-failure watch (off unless enabled). */
