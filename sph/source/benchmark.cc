@@ -1,6 +1,7 @@
 // `seepfail bench sph`: particle-steps/s, pairs/s, time split, memory.
 #include <seepfail/sph/benchmark.h>
 #include <seepfail/sph/geometry.h>
+#include <seepfail/sph/seepage_block.h>
 
 #include <omp.h>
 
@@ -93,81 +94,29 @@ namespace seepfail::sph
      *  i = 0.5 (1 - n)(G_s - 1) (Terzaghi 1943) and one at the top through
      *  which it leaves.  It starts from the steady state (pressure with the
      *  head drop i H across the soil, sigma'_v = (gamma' - i gamma_w)(H - y),
-     *  K0 = 1 - sin phi laterally), the set-up of upward_seepage_test.cc,
-     *  so the timed steps are the steady seepage of a production run rather
-     *  than a start-up transient.  @p n_particles counts both layers. */
+     *  K0 = 1 - sin phi laterally; upward_seepage_block(), the set-up of
+     *  upward_seepage_test.cc), so the timed steps are the steady seepage of a
+     *  production run rather than a start-up transient.  @p n_particles
+     *  counts both layers. */
     PreparedCase<2>
     soil_block_2d(const double n_particles)
     {
-      const double    rho_w = 1000.0, g = 9.81, k = 1e-4;
-      const double    L = 0.5, H = 0.25, Hw = 0.02 * H;
-      CaseDescription c;
-      c.dim = 2;
+      SeepageBlockOptions o;
+      o.L  = 0.5;
+      o.H  = 0.25;
+      o.Hw = 0.02 * o.H;
       // Soil and the water in its pores: 2 L H / dp^2 particles.
-      c.dp      = std::sqrt(2.0 * L * H / n_particles);
-      c.gravity = {0, -g, 0};
+      o.dp         = std::sqrt(2.0 * o.L * o.H / n_particles);
+      o.i_over_icr = 0.5;
       PhaseProperties s;
-      s.name            = "soil";
-      s.model           = PhaseModel::soil;
-      s.rho0            = 2.65 * rho_w;
-      s.porosity        = 0.4;
-      s.permeability    = k;
-      s.viscosity       = 0.0;
-      c.phases          = {benchmark_water(20.0), s};
-      const double n0   = s.porosity;
-      const double i_cr = (1 - n0) * (s.rho0 / rho_w - 1);
-      const double i    = 0.5 * i_cr;
-      const double t    = c.wall_layers * c.dp + 1e-9;
-      const double top  = H + Hw;
-      c.domain          = Box{{0, 0, 0}, {L, top + 0.05 * H, 0}};
-      c.wall_boxes      = {Box{{-t, -t, 0}, {0, top + t, 0}},
-                           Box{{L, -t, 0}, {L + t, top + t, 0}}};
-      PressureBoundaryDescription bottom;
-      bottom.box             = Box{{0, -t, 0}, {L, 0, 0}};
-      bottom.reference_level = H;
-      bottom.pressures       = {rho_w * g * Hw};
-      bottom.porosity        = n0;
-      PressureBoundaryDescription upper;
-      upper.box             = Box{{0, top, 0}, {L, top + t, 0}};
-      upper.reference_level = top;
-      upper.pressures       = {0.0};
-      c.pressure_boundaries = {bottom, upper};
-      FillRegion w;
-      w.box = Box{{0, 0, 0}, {L, top, 0}};
-      FillRegion soil;
-      soil.phase                            = "soil";
-      soil.box                              = Box{{0, 0, 0}, {L, H, 0}};
-      c.fills                               = {w, soil};
-      c.numerics.av_alpha                   = 0.02;
-      c.numerics.wall_condition             = "free slip";
-      c.numerics.hydrostatic_initialisation = false; // steady field below
-      auto r                                = prepare<2>(c);
-      // The bottom layer continues the soil's pressure field: density
-      // (1 + i) rho_w about the soil surface.
-      r.prm.pressure_boundaries[0].density = (1.0 + i) * rho_w;
-      const double gamma_                  = (1 - n0) * (s.rho0 - rho_w) * g;
-      const double K0 = 1.0 - std::sin(std::atan(s.soil.tan_phi));
-      auto        &ps = r.particles;
-      for (std::size_t a = 0; a < ps.size(); ++a)
-        {
-          if (ps.kind[a] != ParticleKind::fluid)
-            continue;
-          const double y = ps.x[a][1];
-          if (ps.phase[a] == 0)
-            {
-              const double p =
-                rho_w * g * (top - y) + (y < H ? i * rho_w * g * (H - y) : 0);
-              ps.rho[a] = ps.porosity[a] * c.phases[0].density(p, 0.0);
-            }
-          else
-            {
-              const double sv =
-                std::max(0.0, (gamma_ - i * rho_w * g) * (H - y));
-              ps.stress[a]       = -K0 * sv * Tensor3::Identity();
-              ps.stress[a](1, 1) = -sv;
-            }
-        }
-      return r;
+      s.name         = "soil";
+      s.model        = PhaseModel::soil;
+      s.rho0         = 2650.0;
+      s.porosity     = 0.4;
+      s.permeability = 1e-4;
+      s.viscosity    = 0.0;
+      auto b         = upward_seepage_block(o, benchmark_water(20.0), s);
+      return {std::move(b.prm), std::move(b.phases), std::move(b.particles)};
     }
 
     template <int dim>
@@ -299,11 +248,14 @@ namespace seepfail::sph
                                o.steps_2d,
                                0.0));
                 print(out, results.back(), o.threads);
-                out << std::setprecision(2) << "  against the dam break "
-                    << std::setprecision(2)
-                    << results.back().particle_steps_per_s / water
-                    << " x its particle-steps/s (issue target: at least "
-                       "0.5)\n";
+                if (o.particles_soil == o.particles_2d)
+                  out << std::setprecision(2) << "  against the dam break "
+                      << results.back().particle_steps_per_s / water
+                      << " x its particle-steps/s (issue target: at least "
+                         "0.5)\n";
+                else
+                  out << "  (no ratio: the dam break has another particle "
+                         "count)\n";
               }
           }
         if (o.run_3d)

@@ -3,7 +3,8 @@
 // stays put while the upward gradient is below the critical gradient
 // i_cr = (G_s - 1)/(1 + e) = (1 - n)(G_s - 1), and heaves (boils) above it.
 //
-// Set-up (2D, dp = 5 mm): a soil column H = 0.1 m high and L = 0.05 m wide
+// Set-up (2D, dp = 5 mm; upward_seepage_block() of seepage_block.h): a soil
+// column H = 0.1 m high and L = 0.05 m wide
 // between friction-free side walls, on an open pressure boundary (a filter
 // the water passes and the soil does not, PressureBoundary in solver.h)
 // through which water enters; Hw = 0.03 m of free water above the soil
@@ -21,6 +22,7 @@
 #include "sph_test_cases.h"
 
 #include <seepfail/sph/drag.h>
+#include <seepfail/sph/seepage_block.h>
 
 #include <gtest/gtest.h>
 
@@ -46,67 +48,13 @@ namespace
   SeepageResult
   run_upward_seepage(const double i_over_icr, const double t_end)
   {
-    const double    L = 0.05, H = 0.1, Hw = 0.03, k = 1e-4;
-    CaseDescription c;
-    c.dp             = 0.005;
-    c.gravity        = {0, -g, 0};
-    c.phases         = {water(20.0), soil(k)};
-    const auto   &ph = c.phases[1];
-    const double  n0 = ph.porosity;
-    const double  Gs = ph.rho0 / rho_w;
+    SeepageBlockOptions o; // L 0.05, H 0.1, Hw 0.03, dp 5 mm
+    o.i_over_icr    = i_over_icr;
+    auto          b = upward_seepage_block(o, water(20.0), soil(1e-4));
     SeepageResult r;
-    r.i_cr           = (1 - n0) * (Gs - 1);
-    const double i   = i_over_icr * r.i_cr;
-    const double t   = c.wall_layers * c.dp + 1e-9;
-    const double top = H + Hw;
-    c.domain         = Box{{0, 0, 0}, {L, top + 0.05, 0}};
-    c.wall_boxes     = {Box{{-t, -t, 0}, {0, top + t, 0}},
-                        Box{{L, -t, 0}, {L + t, top + t, 0}}};
-    // Bottom: the soil's pressure field continued below the soil, density
-    // (1 + i) rho_w about the soil surface; top: free water.
-    PressureBoundaryDescription bottom;
-    bottom.box             = Box{{0, -t, 0}, {L, 0, 0}};
-    bottom.reference_level = H;
-    bottom.pressures       = {rho_w * g * Hw};
-    bottom.porosity        = n0;
-    PressureBoundaryDescription upper;
-    upper.box             = Box{{0, top, 0}, {L, top + t, 0}};
-    upper.reference_level = top;
-    upper.pressures       = {0.0};
-    c.pressure_boundaries = {bottom, upper};
-    FillRegion w;
-    w.box = Box{{0, 0, 0}, {L, top, 0}};
-    FillRegion s;
-    s.phase                               = "soil";
-    s.box                                 = Box{{0, 0, 0}, {L, H, 0}};
-    c.fills                               = {w, s};
-    c.numerics.av_alpha                   = 0.02;
-    c.numerics.wall_condition             = "free slip";
-    c.numerics.hydrostatic_initialisation = false; // steady field below
-    auto prm                              = solver_parameters<2>(c);
-    prm.pressure_boundaries[0].density    = (1.0 + i) * rho_w;
-    const auto steady_p                   = [&](const double y) {
-      return rho_w * g * (top - y) + (y < H ? i * rho_w * g * (H - y) : 0.0);
-    };
-    auto                ps     = build_particles<2>(c);
-    const double        gamma_ = (1 - n0) * (ph.rho0 - rho_w) * g;
-    const double        K0     = 1.0 - std::sin(std::atan(ph.soil.tan_phi));
+    r.i_cr = b.i_cr;
     std::vector<double> y0;
-    for (std::size_t a = 0; a < ps.size(); ++a)
-      {
-        if (ps.kind[a] != ParticleKind::fluid)
-          continue;
-        const double y = ps.x[a][1];
-        if (ps.phase[a] == 0)
-          ps.rho[a] = ps.porosity[a] * c.phases[0].density(steady_p(y), 0.0);
-        else
-          {
-            const double sv = std::max(0.0, (gamma_ - i * rho_w * g) * (H - y));
-            ps.stress[a]    = -K0 * sv * Tensor3::Identity();
-            ps.stress[a](1, 1) = -sv;
-          }
-      }
-    Solver<2> solver(prm, c.phases, ps);
+    Solver<2>           solver(b.prm, b.phases, std::move(b.particles));
     for (std::size_t a = 0; a < solver.particles().size(); ++a)
       if (solver.particles().kind[a] == ParticleKind::fluid &&
           solver.particles().phase[a] == 1)
@@ -132,7 +80,7 @@ namespace
     r.mean_rise = sum / n - mean_y0;
     r.mean_soil_v_y /= n;
     std::cout << "upward seepage i/i_cr = " << i_over_icr << " (i_cr " << r.i_cr
-              << "), t = " << t_end << " s: mean rise " << r.mean_rise / c.dp
+              << "), t = " << t_end << " s: mean rise " << r.mean_rise / o.dp
               << " dp, mean soil v_y " << r.mean_soil_v_y
               << " m/s, max soil speed " << r.max_soil_v << " m/s, "
               << solver.n_steps() << " steps\n";
