@@ -475,6 +475,34 @@ namespace seepfail::fem
   // --------------------------------------------------------------- assembly
   template <int dim>
   void
+  RichardsProblem<dim>::add_boundary_inflow(
+    const typename dealii::DoFHandler<dim>::active_cell_iterator &cell,
+    dealii::FEFaceValues<dim>                                    &ff,
+    const double                                                  t,
+    dealii::Vector<double>                                       &bn) const
+  {
+    // Prescribed inflow q(t) of the flux and rainfall boundaries on the
+    // cell's boundary faces: the Neumann load of the Picard and Newton
+    // assemblies, int q phi_i ds.
+    for (const auto f : cell->face_indices())
+      if (cell->face(f)->at_boundary())
+        {
+          const int slot = boundary_slot(cell->face(f)->boundary_id());
+          if (slot < 0)
+            continue;
+          const auto &bc = parameters.boundaries[slot];
+          if (bc.type != "flux" && bc.type != "rainfall")
+            continue;
+          const double qin = bc.flux_history.value(t);
+          ff.reinit(cell, f);
+          for (unsigned int q = 0; q < ff.n_quadrature_points; ++q)
+            for (unsigned int i = 0; i < bn.size(); ++i)
+              bn(i) += qin * ff.shape_value(i, q) * ff.JxW(q);
+        }
+  }
+
+  template <int dim>
+  void
   RichardsProblem<dim>::assemble_system(double dt, double t)
   {
     const auto started = std::chrono::steady_clock::now();
@@ -552,21 +580,7 @@ namespace seepfail::fem
                   b(i) += w * (C * psi_m[q] - (th - tn) + SS * psi_n[q]);
                 }
             }
-          for (const auto f : cell->face_indices())
-            if (cell->face(f)->at_boundary())
-              {
-                const int slot = boundary_slot(cell->face(f)->boundary_id());
-                if (slot < 0)
-                  continue;
-                const auto &bc = parameters.boundaries[slot];
-                if (bc.type != "flux" && bc.type != "rainfall")
-                  continue;
-                const double qin = bc.flux_history.value(t);
-                ff.reinit(cell, f);
-                for (unsigned int q = 0; q < q_face.size(); ++q)
-                  for (unsigned int i = 0; i < n; ++i)
-                    bn(i) += qin * ff.shape_value(i, q) * ff.JxW(q);
-              }
+          add_boundary_inflow(cell, ff, t, bn);
           b += bn;
           cell->get_dof_indices(dofs);
           constraints.distribute_local_to_global(A, b, dofs, matrix, rhs);

@@ -156,21 +156,7 @@ namespace seepfail::fem
                     }
                 }
             }
-          for (const auto f : cell->face_indices())
-            if (cell->face(f)->at_boundary())
-              {
-                const int slot = boundary_slot(cell->face(f)->boundary_id());
-                if (slot < 0)
-                  continue;
-                const auto &bc = parameters.boundaries[slot];
-                if (bc.type != "flux" && bc.type != "rainfall")
-                  continue;
-                const double qin = bc.flux_history.value(t);
-                ff.reinit(cell, f);
-                for (unsigned int q = 0; q < q_face.size(); ++q)
-                  for (unsigned int i = 0; i < n; ++i)
-                    bn(i) += qin * ff.shape_value(i, q) * ff.JxW(q);
-              }
+          add_boundary_inflow(cell, ff, t, bn);
           b += bn;
           cell->get_dof_indices(dofs);
           constraints.distribute_local_to_global(A, b, dofs, matrix, rhs);

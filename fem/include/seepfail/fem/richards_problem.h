@@ -27,6 +27,7 @@
 #include <deal.II/base/tensor.h>
 #include <deal.II/distributed/tria.h>
 #include <deal.II/dofs/dof_handler.h>
+#include <deal.II/fe/fe_values.h>
 #include <deal.II/fe/fe_q.h>
 #include <deal.II/fe/mapping_q.h>
 #include <deal.II/lac/affine_constraints.h>
@@ -192,6 +193,14 @@ namespace seepfail::fem
     /** @brief Boundary slot of a face boundary id, or -1 (no flow). */
     int
     boundary_slot(dealii::types::boundary_id id) const;
+    /** @brief Add the flux and rainfall inflow at time @p t of the boundary
+     *         faces of @p cell to the cell load @p bn. */
+    void
+    add_boundary_inflow(
+      const typename dealii::DoFHandler<dim>::active_cell_iterator &cell,
+      dealii::FEFaceValues<dim>                                    &ff,
+      double                                                        t,
+      dealii::Vector<double>                                       &bn) const;
     /** @brief Face boundary ids of a physical-group name. */
     std::vector<dealii::types::boundary_id>
     face_ids(const std::string &group) const;
