@@ -60,7 +60,8 @@ namespace seepfail::fem
                          double       relative_tolerance,
                          unsigned int max_iterations,
                          bool         symmetric,
-                         bool         may_reuse)
+                         bool         may_reuse,
+                         double       acceptable_ratio)
   {
     if (ksp == nullptr)
       {
@@ -119,6 +120,9 @@ namespace seepfail::fem
         setup_seconds +=
           std::chrono::duration<double>(clock::now() - t0).count();
       }
+    PetscReal b_norm = 0;
+    if (acceptable_ratio > 0)
+      check(VecNorm(b, NORM_2, &b_norm), "VecNorm");
     const auto t1 = clock::now();
     check(KSPSolve(ksp, b, x), "KSPSolve");
     solve_seconds += std::chrono::duration<double>(clock::now() - t1).count();
@@ -132,6 +136,23 @@ namespace seepfail::fem
     // a kept hierarchy that costs clearly more iterations than a fresh one
     // is rebuilt for the next solve
     must_rebuild = reuse && iterations > 1.5 * fresh_iters + 3;
+    if (reason == KSP_DIVERGED_ITS && acceptable_ratio > 0)
+      {
+        // GMRES that stagnates (box3d, 13 182 cells, the Jacobian at a
+        // front into dry soil: 6.8e-2 down to 1.03e-3 in 100 iterations,
+        // then 900 more without a digit) has still given an inexact Newton
+        // direction if its residual ratio is below one (Eisenstat & Walker
+        // 1996, eq. 1.2: ||F + J s|| <= eta ||F||, eta < 1, so that s
+        // descends on ||F||); the caller's line search judges it.
+        PetscReal r_norm;
+        check(KSPGetResidualNorm(ksp, &r_norm), "KSPGetResidualNorm");
+        if (r_norm <= acceptable_ratio * b_norm)
+          {
+            ++n_inexact;
+            must_rebuild = reuse;
+            return iterations;
+          }
+      }
     if (reason < 0 && reuse)
       { // the kept hierarchy failed: once more with a fresh one
         must_rebuild = true;
@@ -142,7 +163,8 @@ namespace seepfail::fem
                                   relative_tolerance,
                                   max_iterations,
                                   symmetric,
-                                  false);
+                                  false,
+                                  acceptable_ratio);
       }
     if (reason < 0)
       {

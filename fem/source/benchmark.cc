@@ -207,7 +207,8 @@ namespace seepfail::fem
             << " (steps Newton lost, taken by Picard: "
             << problem.n_newton_fallbacks << "), krylov "
             << problem.total_linear << " in " << problem.n_linear_solves
-            << " solves, setup " << t_setup << " s, run " << t_run
+            << " solves (" << problem.n_inexact_solves()
+            << " stopped at the cap), setup " << t_setup << " s, run " << t_run
             << " s, water balance " << problem.water_balance().relative_error()
             << " (inflow " << problem.water_balance().inflow << " m^3)\n"
             << "time split (rank 0): assembly " << problem.assembly_seconds

@@ -428,6 +428,14 @@ namespace seepfail::fem
                       "Largest relative tolerance of the linear solves of "
                       "inexact Newton [-]; it shrinks with the nonlinear "
                       "residual (Eisenstat and Walker 1996).");
+    prm.declare_entry("Newton linear iterations",
+                      "100",
+                      Integer(1),
+                      "Most GMRES iterations of one Newton linear solve [-]; "
+                      "a solve stopped there is still used (the line search "
+                      "judges it) if it reduced the linear residual to 10 x "
+                      "the Newton forcing (at most 0.5), else the step is "
+                      "lost.");
     prm.leave_subsection();
 
     prm.enter_subsection("Linear solver");
@@ -656,6 +664,8 @@ namespace seepfail::fem
     solver.steady_method    = prm.get("Steady method");
     solver.transient_method = prm.get("Transient method");
     solver.newton_forcing   = prm.get_double("Newton forcing");
+    solver.newton_linear_iterations =
+      prm.get_integer("Newton linear iterations");
     prm.leave_subsection();
     prm.enter_subsection("Linear solver");
     solver.linear_solver         = prm.get("Solver");

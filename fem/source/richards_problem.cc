@@ -309,6 +309,7 @@ namespace seepfail::fem
     psi_old.reinit(owned, relevant, comm);
     residual.reinit(owned, relevant, comm);
     neumann_load.reinit(owned, relevant, comm);
+    build_assembly_cache();
   }
 
   template <int dim>
@@ -596,73 +597,6 @@ namespace seepfail::fem
   }
 
   template <int dim>
-  void
-  RichardsProblem<dim>::assemble_residual(double dt)
-  {
-    const auto                 started = std::chrono::steady_clock::now();
-    PETScWrappers::MPI::Vector r(owned, comm);
-    const QGauss<dim>          q_stiff(fe.degree + 1);
-    const QGaussLobatto<dim>   q_mass(fe.degree + 1);
-    FEValues<dim>              fv(mapping,
-                     fe,
-                     q_stiff,
-                     update_values | update_gradients | update_JxW_values |
-                       update_quadrature_points);
-    FEValues<dim> fm(mapping, fe, q_mass, update_values | update_JxW_values);
-    const unsigned int                   n = fe.n_dofs_per_cell();
-    Vector<double>                       b(n);
-    std::vector<types::global_dof_index> dofs(n);
-    std::vector<double> psi_q(q_stiff.size()), psi_m(q_mass.size()),
-      psi_n(q_mass.size());
-    std::vector<Tensor<1, dim>> grad_q(q_stiff.size());
-    Tensor<1, dim>              ez;
-    ez[dim - 1] = 1;
-    for (const auto &cell : dof_handler.active_cell_iterators())
-      if (cell->is_locally_owned())
-        {
-          const Soil          &s      = soil(cell->material_id());
-          const Tensor<2, dim> K      = conductivity_tensor(s);
-          const double         factor = conductivity_factor_of(cell);
-          b                           = 0;
-          fv.reinit(cell);
-          fm.reinit(cell);
-          fv.get_function_values(psi, psi_q);
-          fv.get_function_gradients(psi, grad_q);
-          fm.get_function_values(psi, psi_m);
-          fm.get_function_values(psi_old, psi_n);
-          for (unsigned int q = 0; q < q_stiff.size(); ++q)
-            {
-              const Tensor<1, dim> flux =
-                s.relative_conductivity(capillary_scale * psi_q[q]) * factor *
-                (K * (grad_q[q] + ez));
-              const double src =
-                source_term ? source_term(fv.quadrature_point(q)) : 0.0;
-              for (unsigned int i = 0; i < n; ++i)
-                b(i) +=
-                  (fv.shape_grad(i, q) * flux - src * fv.shape_value(i, q)) *
-                  fv.JxW(q);
-            }
-          for (unsigned int q = 0; q < q_mass.size() && std::isfinite(dt);
-               ++q) // (no storage in a steady residual, dt = inf)
-            {
-              const double SS = s.specific_storage * s.saturation(psi_m[q]);
-              const double dS = s.water_content(psi_m[q]) -
-                                s.water_content(psi_n[q]) +
-                                SS * (psi_m[q] - psi_n[q]);
-              for (unsigned int i = 0; i < n; ++i)
-                b(i) += fm.shape_value(i, q) * fm.JxW(q) * dS / dt;
-            }
-          cell->get_dof_indices(dofs);
-          hanging.distribute_local_to_global(b, dofs, r);
-        }
-    r.compress(VectorOperation::add);
-    residual = r;
-    residual_seconds +=
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - started)
-        .count();
-  }
-
-  template <int dim>
   double
   RichardsProblem<dim>::storage_change() const
   {
@@ -688,9 +622,11 @@ namespace seepfail::fem
 
   template <int dim>
   unsigned int
-  RichardsProblem<dim>::solve_linear(double relative_tolerance,
-                                     bool   symmetric,
-                                     bool   may_reuse)
+  RichardsProblem<dim>::solve_linear(double       relative_tolerance,
+                                     bool         symmetric,
+                                     bool         may_reuse,
+                                     unsigned int max_iterations,
+                                     double       acceptable_ratio)
   {
     const auto &sp = parameters.solver;
     // Symmetric Jacobi scaling D^{-1/2} A D^{-1/2}: rows of dry soil (k_r
@@ -712,15 +648,15 @@ namespace seepfail::fem
     VecPointwiseDivide(psi_owned, psi_owned, scale);
     if (!linear_solver)
       linear_solver = std::make_unique<AMGKrylovSolver>(comm, sp.amg);
-    const unsigned int iterations =
-      linear_solver->solve(matrix,
-                           psi_owned,
-                           rhs,
-                           relative_tolerance > 0 ? relative_tolerance
-                                                  : sp.linear_tolerance,
-                           sp.linear_max_iterations,
-                           symmetric && sp.linear_solver != "gmres",
-                           may_reuse);
+    const unsigned int iterations = linear_solver->solve(
+      matrix,
+      psi_owned,
+      rhs,
+      relative_tolerance > 0 ? relative_tolerance : sp.linear_tolerance,
+      max_iterations > 0 ? max_iterations : sp.linear_max_iterations,
+      symmetric && sp.linear_solver != "gmres",
+      may_reuse,
+      acceptable_ratio);
     VecPointwiseMult(psi_owned, psi_owned, scale);
     constraints.distribute(psi_owned);
     ++n_linear_solves;

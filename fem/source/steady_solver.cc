@@ -58,120 +58,6 @@ namespace seepfail::fem
   }
 
   template <int dim>
-  void
-  RichardsProblem<dim>::assemble_newton_system(bool   saturated,
-                                               double t,
-                                               double dt)
-  {
-    const auto started   = std::chrono::steady_clock::now();
-    const bool transient = std::isfinite(dt);
-    matrix               = 0;
-    rhs                  = 0;
-    PETScWrappers::MPI::Vector load(owned, comm);
-    const QGauss<dim>          quadrature(fe.degree + 1);
-    const QGauss<dim - 1>      q_face(fe.degree + 1);
-    const QGaussLobatto<dim>   q_mass(fe.degree + 1);
-    FEValues<dim> fm(mapping, fe, q_mass, update_values | update_JxW_values);
-    std::vector<double> psi_m(q_mass.size()), psi_n(q_mass.size());
-    FEValues<dim>       fv(mapping,
-                     fe,
-                     quadrature,
-                     update_values | update_gradients | update_JxW_values |
-                       update_quadrature_points);
-    FEFaceValues<dim>   ff(mapping,
-                         fe,
-                         q_face,
-                         update_values | update_JxW_values);
-    const unsigned int  n = fe.n_dofs_per_cell();
-    FullMatrix<double>  A(n, n);
-    Vector<double>      b(n), bn(n);
-    std::vector<types::global_dof_index> dofs(n);
-    std::vector<double>                  psi_q(quadrature.size());
-    std::vector<Tensor<1, dim>>          grad_q(quadrature.size());
-    std::vector<Tensor<1, dim>>          K_grad_phi(n);
-    Tensor<1, dim>                       ez;
-    ez[dim - 1] = 1;
-    for (const auto &cell : dof_handler.active_cell_iterators())
-      if (cell->is_locally_owned())
-        {
-          const Soil          &s = soil(cell->material_id());
-          const Tensor<2, dim> K =
-            conductivity_factor_of(cell) * conductivity_tensor(s);
-          A  = 0;
-          b  = 0;
-          bn = 0;
-          fv.reinit(cell);
-          fv.get_function_values(psi, psi_q);
-          fv.get_function_gradients(psi, grad_q);
-          for (unsigned int q = 0; q < quadrature.size(); ++q)
-            {
-              const double beta = capillary_scale;
-              // (closed form for van Genuchten, else a backward difference)
-              double kr = 1.0, dkr = 0.0;
-              if (!saturated)
-                {
-                  s.model->relative_conductivity_and_slope(beta * psi_q[q],
-                                                           kr,
-                                                           dkr);
-                  dkr *= beta;
-                }
-              const Tensor<1, dim> flux = K * (grad_q[q] + ez); // / k_r
-              const double         src =
-                source_term ? source_term(fv.quadrature_point(q)) : 0.0;
-              const double JxW = fv.JxW(q);
-              for (unsigned int j = 0; j < n; ++j)
-                K_grad_phi[j] = K * fv.shape_grad(j, q);
-              for (unsigned int i = 0; i < n; ++i)
-                {
-                  const Tensor<1, dim> &gi       = fv.shape_grad(i, q);
-                  const double          gi_flux  = gi * flux;
-                  const double          gi_fluxd = dkr * gi_flux * JxW;
-                  for (unsigned int j = 0; j < n; ++j)
-                    A(i, j) += kr * (K_grad_phi[j] * gi) * JxW +
-                               gi_fluxd * fv.shape_value(j, q);
-                  b(i) -= (kr * gi_flux - src * fv.shape_value(i, q)) * JxW;
-                }
-            }
-          if (transient)
-            {
-              fm.reinit(cell);
-              fm.get_function_values(psi, psi_m);
-              fm.get_function_values(psi_old, psi_n);
-              for (unsigned int q = 0; q < q_mass.size(); ++q)
-                {
-                  double th, C;
-                  s.water_content_and_capacity(psi_m[q], th, C);
-                  const double Sw      = th / s.theta_s;
-                  const double dpsi    = psi_m[q] - psi_n[q];
-                  const double storage = th - s.water_content(psi_n[q]) +
-                                         s.specific_storage * Sw * dpsi;
-                  const double d_storage =
-                    C + s.specific_storage * (Sw + C / s.theta_s * dpsi);
-                  for (unsigned int i = 0; i < n; ++i)
-                    {
-                      const double w = fm.shape_value(i, q) * fm.JxW(q) / dt;
-                      b(i) -= w * storage;
-                      for (unsigned int j = 0; j < n; ++j)
-                        A(i, j) += w * d_storage * fm.shape_value(j, q);
-                    }
-                }
-            }
-          add_boundary_inflow(cell, ff, t, bn);
-          b += bn;
-          cell->get_dof_indices(dofs);
-          constraints.distribute_local_to_global(A, b, dofs, matrix, rhs);
-          hanging.distribute_local_to_global(bn, dofs, load);
-        }
-    matrix.compress(VectorOperation::add);
-    rhs.compress(VectorOperation::add);
-    load.compress(VectorOperation::add);
-    neumann_load = load;
-    assembly_seconds +=
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - started)
-        .count();
-  }
-
-  template <int dim>
   double
   RichardsProblem<dim>::residual_norm(const double dt)
   {
@@ -234,8 +120,14 @@ namespace seepfail::fem
         psi_owned     = 0;
         try
           {
+            // at most Newton linear iterations; a capped solve within
+            // 10 eta_max is an inexact Newton step (amg_krylov_solver.cc)
             stats.linear_iterations +=
-              solve_linear(eta, false, reuse_first || it > 1);
+              solve_linear(eta,
+                           false,
+                           reuse_first || it > 1,
+                           sp.newton_linear_iterations,
+                           std::min(0.5, 10 * sp.newton_forcing));
           }
         catch (const std::exception &)
           {
@@ -407,9 +299,6 @@ namespace seepfail::fem
   // The members defined in this file, for the two dimensions.
 #define SEEPFAIL_INSTANTIATE(D)                                                  \
   template void           RichardsProblem<D>::impose_boundary_values();          \
-  template void           RichardsProblem<D>::assemble_newton_system(bool,       \
-                                                           double,     \
-                                                           double);    \
   template double         RichardsProblem<D>::residual_norm(double);             \
   template StepStatistics RichardsProblem<D>::solve_steady(bool);                \
   template void           RichardsProblem<D>::solve_saturated(StepStatistics &); \

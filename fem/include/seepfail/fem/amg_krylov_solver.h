@@ -51,6 +51,9 @@ namespace seepfail::fem
      *        from the initial guess in @p x; CG if @p symmetric, else
      *        right-preconditioned GMRES.  @p may_reuse: the caller allows the
      *        hierarchy of an earlier matrix (same sparsity) to be kept.
+     *        A solve that stops at @p max_iterations with
+     *        \f$\|b - A x\| \le\f$ @p acceptable_ratio \f$\|b\|\f$ is
+     *        returned as it is (an inexact Newton step; 0: never).
      * @return the Krylov iterations.
      * @throws std::runtime_error if the solver did not converge.
      */
@@ -61,7 +64,8 @@ namespace seepfail::fem
           double       relative_tolerance,
           unsigned int max_iterations,
           bool         symmetric,
-          bool         may_reuse);
+          bool         may_reuse,
+          double       acceptable_ratio = 0);
 
     /** @brief Forget the hierarchy (the matrix was rebuilt). */
     void
@@ -70,6 +74,8 @@ namespace seepfail::fem
     unsigned long n_setups      = 0; ///< AMG hierarchies built
     double        setup_seconds = 0; ///< wall time of the AMG setups [s]
     double        solve_seconds = 0; ///< wall time of the Krylov solves [s]
+    /** @brief Solves returned unconverged within the acceptable ratio. */
+    unsigned long n_inexact = 0;
 
   private:
     MPI_Comm     comm;

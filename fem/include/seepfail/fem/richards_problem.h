@@ -27,8 +27,8 @@
 #include <deal.II/base/tensor.h>
 #include <deal.II/distributed/tria.h>
 #include <deal.II/dofs/dof_handler.h>
-#include <deal.II/fe/fe_values.h>
 #include <deal.II/fe/fe_q.h>
+#include <deal.II/fe/fe_values.h>
 #include <deal.II/fe/mapping_q.h>
 #include <deal.II/lac/affine_constraints.h>
 #include <deal.II/lac/petsc_sparse_matrix.h>
@@ -236,6 +236,13 @@ namespace seepfail::fem
     {
       return linear_solver ? linear_solver->solve_seconds : 0;
     }
+    /** @brief Newton linear solves stopped at their iteration cap and used
+     *         as inexact steps. */
+    unsigned long
+    n_inexact_solves() const
+    {
+      return linear_solver ? linear_solver->n_inexact : 0;
+    }
     /** @brief AMG hierarchies built so far. */
     unsigned long
     n_amg_setups() const
@@ -285,19 +292,29 @@ namespace seepfail::fem
     void
     assemble_system(double dt, double t);
     /** @brief Residual without boundary fluxes: storage + divergence
-     *         terms (positive where water must come in). */
+     *         terms (positive where water must come in), into `residual`
+     *         (richards_assembly.cc). */
     void
     assemble_residual(double dt);
+    /** @brief The per-cell index, weight and soil tables of the Newton
+     *         assembly on the current mesh (richards_assembly.cc); called by
+     *         setup_system(). */
+    void
+    build_assembly_cache();
     /**
      * @brief Solve matrix * psi_owned = rhs (Jacobi-scaled) with AMG-CG, or
      *        AMG-GMRES if not @p symmetric, to @p relative_tolerance (<= 0:
      *        the case file's); @p may_reuse lets the AMG hierarchy of an
-     *        earlier matrix be kept (amg_krylov_solver.h).
+     *        earlier matrix be kept (amg_krylov_solver.h).  @p
+     *        max_iterations (0: the case file's) and @p acceptable_ratio
+     *        as in AMGKrylovSolver::solve().
      */
     unsigned int
-    solve_linear(double relative_tolerance = -1,
-                 bool   symmetric          = true,
-                 bool   may_reuse          = false);
+    solve_linear(double       relative_tolerance = -1,
+                 bool         symmetric          = true,
+                 bool         may_reuse          = false,
+                 unsigned int max_iterations     = 0,
+                 double       acceptable_ratio   = 0);
     double
     storage_change() const;
     /** @brief Boundary inflow per slot from the converged state. */
@@ -307,12 +324,18 @@ namespace seepfail::fem
      *         homogeneous ones of a Newton update. */
     void
     impose_boundary_values();
-    /** @brief Newton matrix and right-hand side -R at psi (k_r = 1 if
-     *         @p saturated: the linear problem) at time @p t, with the
-     *         backward Euler storage term of a step @p dt [s] from psi_old
-     *         (none if dt is infinite: the steady equation). */
+    /** @brief The residual R at psi into `residual` (k_r = 1 if
+     *         @p saturated: the linear problem), with the backward Euler
+     *         storage term of a step @p dt [s] from psi_old (none if dt is
+     *         infinite: the steady equation); with @p with_jacobian also the
+     *         Newton matrix, the boundary inflow at time @p t and the
+     *         right-hand side -R on the free rows, in the same pass over the
+     *         cells (richards_assembly.cc). */
     void
-    assemble_newton_system(bool saturated, double t, double dt);
+    assemble_newton_system(bool   saturated,
+                           double t,
+                           double dt,
+                           bool   with_jacobian = true);
     /** @brief One saturated (linear, k_r = 1) solve from psi. */
     void
     solve_saturated(StepStatistics &stats);
@@ -358,6 +381,46 @@ namespace seepfail::fem
     double              current_time = 0;
     std::vector<double> inflow_rate;
     WaterBalance        balance;
+
+    /**
+     * @brief What the Newton assembly reuses on a fixed mesh: for each
+     *        locally owned cell (in iteration order) the position of its
+     *        DoFs in the ghosted local vectors, their global rows, the lumped
+     *        (Gauss-Lobatto) storage weights and the soil; per soil the
+     *        nodes it touches and their storage terms.
+     */
+    struct AssemblyCache
+    {
+      unsigned int n_owned = 0; ///< owned entries of a ghosted vector
+      dealii::types::global_dof_index first_owned = 0;
+      dealii::IndexSet                ghosts; ///< relevant minus owned DoFs
+      std::vector<PetscInt> ghost_rows; ///< global row of each ghost entry
+      /** @brief Position of a locally relevant DoF in the local vectors. */
+      unsigned int
+      local_index(const dealii::types::global_dof_index g) const
+      {
+        return g >= first_owned && g - first_owned < n_owned
+                 ? static_cast<unsigned int>(g - first_owned)
+                 : n_owned +
+                     static_cast<unsigned int>(ghosts.index_within_set(g));
+      }
+      std::vector<unsigned int> local_dofs;     ///< per cell and DoF
+      std::vector<PetscInt>     rows;           ///< per cell and DoF
+      std::vector<double>       lumped_weights; ///< int phi_i [m^3 or m^2]
+      std::vector<unsigned int> soil_index;     ///< per cell
+      /// per cell: bit 0 a DoF has a hanging-node constraint, bit 1 a face
+      /// carries a flux or rainfall boundary
+      std::vector<unsigned char>             flags;
+      std::vector<std::vector<unsigned int>> soil_nodes; ///< local indices
+      /// per soil and local node: theta(psi^n) and the psi^n it belongs to
+      std::vector<std::vector<double>> theta_old, psi_old_seen;
+      /// per soil and local node: the storage term and its slope
+      std::vector<std::vector<double>>    storage, storage_slope;
+      std::vector<dealii::Tensor<2, dim>> conductivity; ///< per soil [m/s]
+      std::vector<double> shape_values;        ///< phi_j(x_q), Gauss points
+      std::vector<double> local_r, local_load; ///< accumulation buffers
+    };
+    AssemblyCache cache;
   };
 } // namespace seepfail::fem
 

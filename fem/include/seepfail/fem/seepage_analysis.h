@@ -159,6 +159,8 @@ namespace seepfail::fem
     std::string transient_method = "picard";
     /** largest relative tolerance of an inexact Newton solve [-] */
     double newton_forcing = 1e-2;
+    /** most GMRES iterations of one Newton linear solve [-] */
+    unsigned int newton_linear_iterations = 100;
   };
 
   /** @brief `subsection Postprocessing`. */
