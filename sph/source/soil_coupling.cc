@@ -98,8 +98,22 @@ namespace seepfail::sph
         for (std::uint32_t q = 0; q < nbr_count[i]; ++q)
           {
             const std::uint32_t j = list[q];
-            if (ps.kind[j] != ParticleKind::fluid || W[q] == 0.0f)
-              continue; // not fluid, or beyond 2 h
+            if (W[q] == 0.0f)
+              continue; // beyond 2 h
+            // A pressure layer that feeds the soil (pore fraction below 1)
+            // continues the soil beyond its face: without it a water
+            // particle that has just entered through the face saw half a
+            // kernel of soil, n = 0.58 instead of 0.4, and its true
+            // density rho / n put it at -3 kPa (capillary_rise_test.cc).
+            if (ps.kind[j] == ParticleKind::pressure && ps.porosity[j] < 1.0)
+              {
+                const double vw = ps.m[j] / ps.rho[j] * double(W[q]);
+                s_soil += vw;
+                solid += vw * (1.0 - ps.porosity[j]);
+                continue;
+              }
+            if (ps.kind[j] != ParticleKind::fluid)
+              continue;
             const double vw = ps.m[j] / ps.rho[j] * double(W[q]);
             if (soil_phase[ps.phase[j]])
               {
