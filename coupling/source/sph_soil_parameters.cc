@@ -9,6 +9,7 @@
 
 namespace seepfail::coupling
 {
+  using dealii::Patterns::Bool;
   using dealii::Patterns::Double;
   using dealii::Patterns::Selection;
 
@@ -68,6 +69,22 @@ namespace seepfail::coupling
                       Double(0.0, 1.0),
                       "n_ref of the Kozeny-Carman law [-], in (0, 1); 0: "
                       "the initial porosity n0.");
+    prm.declare_entry("Suction",
+                      "false",
+                      Bool(),
+                      "Capillary suction of the seed (P3 2.8): the pore "
+                      "water at the edge of the wetted zone is at the "
+                      "capillary pressure -rho_w g h_c, h_c = 0.38 / (D50 "
+                      "sqrt(e)) cm with D50 in cm (P3 eq. 2.8.1), so that "
+                      "water rises toward h_c above its free-water level "
+                      "at Darcy's rate (Terzaghi 1943).  false: the water's "
+                      "surface in the soil is at zero pressure.");
+    prm.declare_entry("Mean grain size D50",
+                      "0.2e-3",
+                      Double(0.0),
+                      "Mean grain size D = D50 of the capillary height "
+                      "(P3 2.8: 0.2 mm) [m], in (0, 0.1] (metres: 0.2 mm "
+                      "is 0.2e-3).");
     prm.declare_entry("Young's modulus",
                       "150e6",
                       Double(0.0),
@@ -160,6 +177,12 @@ namespace seepfail::coupling
                "must lie in (0, 1), or 0 for the initial porosity");
     if (p.permeability_porosity <= 0)
       p.permeability_porosity = -1.0; // the initial porosity
+    p.suction    = prm.get_bool("Suction");
+    p.grain_size = prm.get_double("Mean grain size D50");
+    if (!(p.grain_size > 0 && p.grain_size <= 0.1))
+      bad_soil("Mean grain size D50",
+               p.grain_size,
+               "must lie in (0, 0.1] [m] (0.2 mm is 0.2e-3)");
     auto &s           = p.soil;
     s.E0              = prm.get_double("Young's modulus");
     s.p0              = prm.get_double("Reference pressure");

@@ -1,4 +1,5 @@
 // The multi-phase WCSPH solver: step, pair loop, wall pressure, checks.
+#include <seepfail/sph/drag.h>
 #include <seepfail/sph/kernel.h>
 #include <seepfail/sph/solver.h>
 
@@ -59,6 +60,20 @@ namespace seepfail::sph
         soil_models.emplace_back(ph.is_soil() ? ph.soil : SoilParameters{});
         has_soil = has_soil || ph.is_soil();
       }
+    // Suction: the pore water holds tension down to the capillary pressure
+    // p_c = -rho_w g h_c (P3 eq. 2.8.1, at n0), so walls extrapolate it down
+    // to p_c: the clamp p_B >= p_b of the water's pressure measured from p_c
+    // (capillary_suction.cc).
+    for (const auto &s : phase_table)
+      for (const auto &w : phase_table)
+        if (s.is_soil() && s.suction && w.model == PhaseModel::tait_water)
+          {
+            const double e = s.porosity / (1.0 - s.porosity);
+            has_suction    = true;
+            wall_tension   = std::max(wall_tension,
+                                    w.rho0 * standard_gravity *
+                                      capillary_height(s.grain_size, e));
+          }
     if (has_soil && prm.variable_smoothing_length)
       throw std::invalid_argument(
         "SPH: a variable smoothing length is not available with a soil "
@@ -129,6 +144,8 @@ namespace seepfail::sph
       {
         fluid_interactions<false, true>();
         soil_interactions();
+        if (has_suction)
+          capillary_suction();
       }
     else if (prm.variable_smoothing_length)
       fluid_interactions<true, false>();
@@ -571,7 +588,7 @@ namespace seepfail::sph
         if (sw > 0)
           p = (spw + prm.gravity.dot(srw)) / sw;
         if (prm.clamp_wall_pressure)
-          p = std::max(p, pb);
+          p = std::max(p, pb - wall_tension);
         ps.p[i] = p;
       }
   }

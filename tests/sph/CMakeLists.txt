@@ -35,3 +35,5 @@ seepfail_add_test(test_sph_permeability LABEL unit
   SOURCES permeability_test.cc LIBRARIES seepfail_coupling)
 seepfail_add_test(test_sph_rainfall LABEL validation
   SOURCES rainfall_test.cc LIBRARIES seepfail_coupling)
+seepfail_add_test(test_sph_capillary LABEL validation THREADS 2
+  SOURCES capillary_rise_test.cc LIBRARIES seepfail_sph)

@@ -88,6 +88,38 @@ TEST(Permeability, CapillaryHeightOfTheSeedsSand)
   EXPECT_NEAR(capillary_height(0.2e-3, 0.7), 0.2271, 1e-4);
 }
 
+// Terzaghi's capillary rise (permeability.h): with a = z0 = 0 the textbook
+// t = (n h_c / k) [ln(h_c / (h_c - z)) - z / h_c]; for the seed's sand (h_c
+// = 22.71 cm, n = 0.4, k = 1e-4 m/s) the front reaches h_c / 2 at 908.4 s
+// (ln 2 - 1/2) = 175.45 s (hand calculation).  height_at inverts
+// time_to_reach; the closed form solves n dz/dt = k (h_c - z) / (z + a)
+// (a central difference of time_to_reach against it); the front stays
+// below h_c and approaches it.
+TEST(Permeability, TerzaghiCapillaryRiseClosedForm)
+{
+  const double                hc = capillary_height(0.2e-3, 0.7);
+  const CapillaryRiseTerzaghi seed{hc, 1e-4, 0.4, 0.0, 0.0};
+  EXPECT_NEAR(seed.time_to_reach(0.5 * hc),
+              0.4 * hc / 1e-4 * (std::log(2.0) - 0.5),
+              1e-9);
+  EXPECT_NEAR(seed.time_to_reach(0.5 * hc), 175.45, 0.01);
+  EXPECT_DOUBLE_EQ(seed.time_to_reach(0.0), 0.0);
+
+  const CapillaryRiseTerzaghi box{0.031, 1e-3, 0.4, 0.008, 0.002};
+  for (const double z : {0.003, 0.01, 0.02, 0.03})
+    {
+      EXPECT_NEAR(box.height_at(box.time_to_reach(z)), z, 1e-12) << z;
+      const double dz = 1e-7;
+      const double dzdt =
+        2 * dz / (box.time_to_reach(z + dz) - box.time_to_reach(z - dz));
+      EXPECT_NEAR(0.4 * dzdt / (1e-3 * (0.031 - z) / (z + 0.008)), 1.0, 1e-6)
+        << z;
+    }
+  EXPECT_NEAR(box.height_at(0.0), 0.002, 1e-12);
+  EXPECT_LT(box.height_at(1e4), 0.031);
+  EXPECT_GT(box.height_at(1e4), 0.031 * (1 - 1e-6));
+}
+
 TEST(Permeability, CaseFileEntries)
 {
   const seepfail::coupling::Case plain(write_case("plain.prm", ""));

@@ -245,3 +245,49 @@ TEST(SoilCaseFile, SoilPressureLayerOptionsAreChecked)
                "soil\nend\n"));
   EXPECT_NE(s.find("needs a soil fill"), std::string::npos) << s;
 }
+
+// Suction (P3 2.8) is off by default with the seed's D50 = 0.2 mm; 'Suction
+// = true' and 'Mean grain size D50' reach the soil phase; a grain size
+// outside (0, 0.1] m is refused naming the entry and the range (a D50
+// typed in mm, 0.2, is caught).
+TEST(SoilCaseFile, SuctionEntriesAndTheirRange)
+{
+  const seepfail::coupling::Case plain(write_case("plain.prm", column_case()));
+  EXPECT_FALSE(soil_of(plain.sph())->suction);
+  EXPECT_DOUBLE_EQ(soil_of(plain.sph())->grain_size, 0.2e-3);
+  const seepfail::coupling::Case on(
+    write_case("suction.prm",
+               column_case("    set Suction = true\n"
+                           "    set Mean grain size D50 = 1.5e-3\n")));
+  EXPECT_TRUE(soil_of(on.sph())->suction);
+  EXPECT_DOUBLE_EQ(soil_of(on.sph())->grain_size, 1.5e-3);
+  for (const char *value : {"0", "0.2"})
+    {
+      const auto m = error_of(
+        write_case("bad_d50.prm",
+                   column_case(std::string("    set Suction = true\n"
+                                           "    set Mean grain size D50 = ") +
+                               value + "\n")));
+      EXPECT_NE(m.find("'Soil/Mean grain size D50'"), std::string::npos) << m;
+      EXPECT_NE(m.find("(0, 0.1]"), std::string::npos) << m;
+      EXPECT_NE(m.find("bad_d50.prm"), std::string::npos) << m;
+    }
+  const auto b = error_of(
+    write_case("bad_suction.prm", column_case("    set Suction = maybe\n")));
+  EXPECT_NE(b.find("Suction"), std::string::npos) << b;
+}
+
+// The shipped capillary-rise case (apps/cases/sph_capillary_rise.prm) reads
+// with suction on and the coarse sand of tests/sph/capillary_rise_test.cc.
+TEST(SoilCaseFile, ShippedCapillaryRiseCaseHasSuction)
+{
+  const seepfail::coupling::Case c(fs::path(SEEPFAIL_SOURCE_DIR) /
+                                   "apps/cases/sph_capillary_rise.prm");
+  const auto                    *s = soil_of(c.sph());
+  ASSERT_NE(s, nullptr);
+  EXPECT_TRUE(s->suction);
+  EXPECT_DOUBLE_EQ(s->grain_size, 1.5e-3);
+  EXPECT_NEAR(capillary_height(s->grain_size, s->porosity / (1 - s->porosity)),
+              0.0310269,
+              1e-6);
+}

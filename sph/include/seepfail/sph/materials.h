@@ -131,6 +131,12 @@ namespace seepfail::sph
      *  @p permeability_porosity (<= 0: at the initial porosity). */
     PermeabilityModel permeability_model    = PermeabilityModel::constant;
     double            permeability_porosity = -1.0; ///< n_ref [-]
+    /** Suction (P3 2.8): the pore water at the edge of the wetted zone of
+     *  this soil is at the capillary pressure -rho_w g h_c, h_c from P3 eq.
+     *  2.8.1 (capillary_suction.cc); off: the water's surface in the soil is
+     *  at zero pressure, as in free water. */
+    bool   suction    = false;
+    double grain_size = 0.2e-3; ///< mean grain size D = D50 of P3 2.8 [m]
     ///@}
 
     /** @brief Whether this phase is a soil skeleton. */

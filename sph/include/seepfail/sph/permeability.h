@@ -21,6 +21,11 @@
  *   where the line crosses the plateaus, and continuous.
  * - Capillary height h_c = 0.38 / (D sqrt(e)) in cm with D in cm (P3 eq.
  *   2.8.1 after Yamaguchi 1988; D = D50 in the seed).
+ * - Terzaghi's kinetics of capillary rise in a soil column (Terzaghi 1943,
+ *   Theoretical Soil Mechanics, chapter on capillary forces; Lu & Likos
+ *   2004, Unsaturated Soil Mechanics, capillary rise kinetics), the closed
+ *   form the SPH suction is checked
+ *   against (tests/sph/capillary_rise_test.cc).
  */
 #ifndef SEEPFAIL_SPH_PERMEABILITY_H
 #define SEEPFAIL_SPH_PERMEABILITY_H
@@ -93,6 +98,57 @@ namespace seepfail::sph
     const double d_cm = 100.0 * d50;
     return 1.0e-2 * 0.38 / (d_cm * std::sqrt(e));
   }
+
+  /**
+   * @brief Terzaghi's capillary rise in a soil column that stands in free
+   *        water (Terzaghi 1943; Lu & Likos 2004).
+   *
+   * The pores below the wetting front are saturated, the water at the
+   * front is at the capillary pressure \f$ -\rho_w g h_c \f$ and the free
+   * water at zero, so Darcy's law over the wetted length gives
+   * \f$ n\,dz/dt = k\,(h_c - z)/(z + a) \f$, with z the height of the
+   * front above the free-water level and a the saturated length below that
+   * level through which the water flows as well (a = 0: the column's foot
+   * at the free-water surface, Terzaghi's case).  Integrated from z0:
+   * \f[ t(z) = \frac{n}{k}\Big[(h_c + a)\ln\frac{h_c - z_0}{h_c - z}
+   *     - (z - z_0)\Big], \f]
+   * for a = z0 = 0 the textbook \f$ t = (n h_c/k)[\ln(h_c/(h_c - z)) -
+   * z/h_c] \f$.  The front approaches h_c without reaching it.
+   */
+  struct CapillaryRiseTerzaghi
+  {
+    double capillary_height = 0; ///< h_c [m]
+    double conductivity     = 0; ///< k of the wetted soil [m/s]
+    double porosity         = 0; ///< n, the water content gained [-]
+    double submerged_length = 0; ///< a [m]
+    double initial_height   = 0; ///< z0 [m], below h_c
+
+    /** @brief Time [s] for the front to rise from z0 to @p z (z0 <= z <
+     *         h_c). */
+    double
+    time_to_reach(const double z) const
+    {
+      const double hc = capillary_height, a = submerged_length;
+      const double z0 = initial_height;
+      return porosity / conductivity *
+             ((hc + a) * std::log((hc - z0) / (hc - z)) - (z - z0));
+    }
+
+    /** @brief Height [m] of the front above the free-water level at time
+     *         @p t >= 0 (time_to_reach inverted by bisection: t(z) grows
+     *         monotonically on [z0, h_c)). */
+    double
+    height_at(const double t) const
+    {
+      double lo = initial_height, hi = capillary_height;
+      for (int it = 0; it < 200 && hi - lo > 1e-15 * capillary_height; ++it)
+        {
+          const double mid                   = 0.5 * (lo + hi);
+          (time_to_reach(mid) < t ? lo : hi) = mid;
+        }
+      return 0.5 * (lo + hi);
+    }
+  };
 } // namespace seepfail::sph
 
 #endif

@@ -355,6 +355,11 @@ namespace seepfail::sph
     /** Half kick with the soil-water drag relaxed exactly. */
     void
     kick_with_drag(double half_dt);
+    /** Capillary pressure at the edge of the pore water in a soil with
+     *  suction, and its reaction on the soil (capillary_suction.cc, P3
+     *  2.8); adds to the accelerations of soil_interactions(). */
+    void
+    capillary_suction();
     ///@}
     void
     check_state(const char *stage) const;
@@ -406,6 +411,14 @@ namespace seepfail::sph
     std::vector<double>            soil_wave_speed; ///< per particle [m/s]
     std::vector<Vec<dim>>          kick_scratch;    ///< new velocities [m/s]
     std::vector<Tensor3>           stress_scratch;  ///< filtered stress [Pa]
+    bool has_suction = false; ///< a soil phase with suction exists
+    /** Tension the wall pressure may extrapolate (suction only) [Pa]. */
+    double wall_tension = 0;
+    /** Per pore-water particle: the capillary force on it over its pore
+     *  fraction, and its soil neighbours' Shepard sum (capillary_suction).
+     */
+    std::vector<Vec<dim>> capillary_force;
+    std::vector<double>   capillary_soil_sum;
     /** Per soil particle, d sigma / d x_k (k < dim) of the in-plane block
      *  [Pa/m]. */
     std::vector<std::array<Eigen::Matrix<double, dim, dim>, dim>>
