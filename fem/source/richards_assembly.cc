@@ -1,6 +1,6 @@
-// The Newton assembly of the Richards solver: residual, Jacobian and boundary
-// inflow in one pass over the cells (see richards_problem.h and, for the
-// equations, steady_solver.cc):
+// The assemblies of the Richards solver: the Newton residual, Jacobian and
+// boundary inflow in one pass over the cells (see richards_problem.h and,
+// for the equations, steady_solver.cc):
 //   R_i  = int grad(phi_i) . K k_r(psi) grad(psi + z) - int f phi_i
 //          + w_i [theta(psi_i) - theta(psi_i^n)
 //                 + S_s S_w(psi_i) (psi_i - psi_i^n)] / dt,
@@ -19,12 +19,18 @@
 // - each cell's DoF positions in the ghosted local vectors, its global rows
 //   and its lumped weights are tabulated once, so the nodal values are read
 //   straight from the local arrays (no per-cell allocation);
+// - the geometric part of the stiffness, S^q_ij = JxW_q K grad(phi_j) .
+//   grad(phi_i) at each Gauss point, is kept from the previous cell when
+//   FEValues finds the cell a translation of it (structured meshes), so the
+//   matrix is sum_q k_r(psi_q) S^q plus the slope terms;
 // - a cell without constrained DoFs adds its whole matrix with one
 //   MatSetValues call; only cells with a constraint go through
 //   AffineConstraints::distribute_local_to_global;
 // - residual and load are summed into local arrays and sent to the owners
 //   once, and the right-hand side is -R on the free rows (what the
 //   constraint-aware assembly of -R gave, its constrained rows zero).
+// The modified Picard system of assemble_system() is built the same way,
+// its lumped storage term nodal too (Celia et al. 1990, eq. 16).
 #include <seepfail/fem/richards_problem.h>
 
 #include <deal.II/base/quadrature_lib.h>
@@ -92,6 +98,129 @@ namespace seepfail::fem
       VecAssemblyBegin(v);
       VecAssemblyEnd(v);
     }
+
+    /// Add a cell vector @p v (n entries, cell order) into the local array
+    /// @p target, through the hanging-node constraints if @p has_hanging.
+    template <typename LocalIndex>
+    void
+    add_cell_to_local(const AffineConstraints<double> &hanging,
+                      const unsigned int              *loc,
+                      const PetscInt                  *rows,
+                      const unsigned int               n,
+                      const bool                       has_hanging,
+                      const LocalIndex                &local_index,
+                      const double                    *v,
+                      std::vector<double>             &target)
+    {
+      for (unsigned int i = 0; i < n; ++i)
+        {
+          const auto g = static_cast<types::global_dof_index>(rows[i]);
+          if (!has_hanging || !hanging.is_constrained(g))
+            target[loc[i]] += v[i];
+          else
+            for (const auto &[m, weight] : *hanging.get_constraint_entries(g))
+              target[local_index(m)] += weight * v[i];
+        }
+    }
+
+    /// Whether one of the @p n rows is constrained.
+    bool
+    any_constrained(const AffineConstraints<double> &constraints,
+                    const PetscInt                  *rows,
+                    const unsigned int               n)
+    {
+      for (unsigned int i = 0; i < n; ++i)
+        if (constraints.is_constrained(
+              static_cast<types::global_dof_index>(rows[i])))
+          return true;
+      return false;
+    }
+
+    /// The shape gradients and JxW at the Gauss points of the current cell
+    /// in plain arrays, and S^q_ij = JxW_q (K grad phi_j) . grad phi_i; both
+    /// are kept when FEValues found the cell a translation of the previous
+    /// one (and S while K is the same).
+    template <int dim>
+    class CellGeometry
+    {
+    public:
+      CellGeometry(const unsigned int n, const unsigned int n_q)
+          : n(n)
+          , n_q(n_q)
+          , grads(n_q * n * dim)
+          , JxW(n_q)
+          , S(n_q * n * n)
+      {}
+      void
+      reinit(const FEValues<dim> &fv)
+      {
+        if (have_geometry &&
+            fv.get_cell_similarity() == CellSimilarity::translation)
+          return;
+        have_geometry = true;
+        have_S        = false;
+        for (unsigned int q = 0; q < n_q; ++q)
+          {
+            JxW[q] = fv.JxW(q);
+            for (unsigned int j = 0; j < n; ++j)
+              for (unsigned int d = 0; d < dim; ++d)
+                grads[(q * n + j) * dim + d] = fv.shape_grad(j, q)[d];
+          }
+      }
+      /// grad phi_j at Gauss point q (dim entries)
+      const double *
+      grad(const unsigned int q, const unsigned int j) const
+      {
+        return &grads[(q * n + j) * dim];
+      }
+      double
+      jxw(const unsigned int q) const
+      {
+        return JxW[q];
+      }
+      /// make S^q of the conductivity @p K_cell [m/s] current
+      void
+      prepare_stiffness(const Tensor<2, dim> &K_cell)
+      {
+        if (have_S && K_cell == K)
+          return;
+        K      = K_cell;
+        have_S = true;
+        std::vector<double> K_grad(n * dim);
+        for (unsigned int q = 0; q < n_q; ++q)
+          {
+            for (unsigned int j = 0; j < n; ++j)
+              for (unsigned int d = 0; d < dim; ++d)
+                {
+                  double v = 0;
+                  for (unsigned int e = 0; e < dim; ++e)
+                    v += K[d][e] * grad(q, j)[e];
+                  K_grad[j * dim + d] = v;
+                }
+            double *Sq = &S[q * n * n];
+            for (unsigned int i = 0; i < n; ++i)
+              for (unsigned int j = i; j < n; ++j)
+                {
+                  double v = 0;
+                  for (unsigned int d = 0; d < dim; ++d)
+                    v += K_grad[j * dim + d] * grad(q, i)[d];
+                  Sq[i * n + j] = Sq[j * n + i] = JxW[q] * v;
+                }
+          }
+      }
+      /// S^q, row-major n x n
+      const double *
+      stiffness(const unsigned int q) const
+      {
+        return &S[q * n * n];
+      }
+
+    private:
+      unsigned int        n, n_q;
+      std::vector<double> grads, JxW, S;
+      Tensor<2, dim>      K;
+      bool                have_geometry = false, have_S = false;
+    };
   } // namespace
 
   template <int dim>
@@ -246,6 +375,9 @@ namespace seepfail::fem
         matrix = 0;
         std::fill(c.local_load.begin(), c.local_load.end(), 0.0);
       }
+    const auto local_index = [&c](const types::global_dof_index g) {
+      return c.local_index(g);
+    };
     const LocalValues psi_values(psi), psi_old_values(psi_old);
     const double     *psi_a = psi_values.data, *psi_n = psi_old_values.data;
 
@@ -278,60 +410,51 @@ namespace seepfail::fem
     FullMatrix<double>                   A_full(n, n);
     Vector<double>                       bn(n);
     std::vector<types::global_dof_index> dofs(n);
-    std::vector<Tensor<1, dim>>          K_grad_phi(n);
-    Tensor<1, dim>                       ez;
-    ez[dim - 1]       = 1;
-    const double beta = capillary_scale;
-    // add v (cell order) into the local array, through the hanging-node
-    // constraints where the cell has them
-    const auto add_local = [&](const unsigned int   cell_index,
-                               const unsigned char  flags,
-                               const double        *v,
-                               std::vector<double> &target) {
-      const unsigned int *loc = &c.local_dofs[cell_index * n];
-      if (!(flags & 1))
-        {
-          for (unsigned int i = 0; i < n; ++i)
-            target[loc[i]] += v[i];
-          return;
-        }
-      for (unsigned int i = 0; i < n; ++i)
-        {
-          const auto g =
-            static_cast<types::global_dof_index>(c.rows[cell_index * n + i]);
-          if (!hanging.is_constrained(g))
-            target[loc[i]] += v[i];
-          else
-            for (const auto &[m, weight] : *hanging.get_constraint_entries(g))
-              target[c.local_index(m)] += weight * v[i];
-        }
-    };
+    CellGeometry<dim>                    geometry(n, n_q);
+    std::vector<double>                  gi_flux(n);
+    const double                         beta = capillary_scale;
 
     unsigned int cell_index = 0;
     for (const auto &cell : dof_handler.active_cell_iterators())
       if (cell->is_locally_owned())
         {
-          const unsigned int   k     = c.soil_index[cell_index];
-          const unsigned char  flags = c.flags[cell_index];
-          const Soil          &s     = soils[k];
+          const unsigned int   k = c.soil_index[cell_index];
+          const Soil          &s = soils[k];
           const Tensor<2, dim> K =
             conductivity_factor_of(cell) * c.conductivity[k];
-          const unsigned int *loc = &c.local_dofs[cell_index * n];
+          const unsigned int *loc  = &c.local_dofs[cell_index * n];
+          PetscInt           *rows = &c.rows[cell_index * n];
+          const auto add_local = [&](const double *v, std::vector<double> &to) {
+            add_cell_to_local(hanging,
+                              loc,
+                              rows,
+                              n,
+                              c.flags[cell_index] & 1,
+                              local_index,
+                              v,
+                              to);
+          };
           for (unsigned int j = 0; j < n; ++j)
             psi_c[j] = psi_a[loc[j]];
           std::fill(b.begin(), b.end(), 0.0);
-          if (with_jacobian)
-            std::fill(A.begin(), A.end(), 0.0);
           fv.reinit(cell);
+          geometry.reinit(fv);
+          if (with_jacobian)
+            {
+              std::fill(A.begin(), A.end(), 0.0);
+              geometry.prepare_stiffness(K);
+            }
           for (unsigned int q = 0; q < n_q; ++q)
             {
-              const double  *phi   = &c.shape_values[q * n];
-              double         psi_q = 0;
-              Tensor<1, dim> grad_q;
+              const double *phi         = &c.shape_values[q * n];
+              double        psi_q       = 0;
+              double        grad_q[dim] = {};
               for (unsigned int j = 0; j < n; ++j)
                 {
                   psi_q += phi[j] * psi_c[j];
-                  grad_q += psi_c[j] * fv.shape_grad(j, q);
+                  const double *g = geometry.grad(q, j);
+                  for (unsigned int d = 0; d < dim; ++d)
+                    grad_q[d] += psi_c[j] * g[d];
                 }
               // (closed form for van Genuchten, else a backward difference)
               double kr = 1.0, dkr = 0.0;
@@ -347,26 +470,36 @@ namespace seepfail::fem
                   else
                     kr = s.relative_conductivity(beta * psi_q);
                 }
-              const Tensor<1, dim> flux = K * (grad_q + ez); // / k_r
-              const double         src =
+              double flux[dim]; // K grad(psi + z) = q / k_r
+              for (unsigned int d = 0; d < dim; ++d)
+                {
+                  flux[d] = K[d][dim - 1];
+                  for (unsigned int e = 0; e < dim; ++e)
+                    flux[d] += K[d][e] * grad_q[e];
+                }
+              const double src =
                 source_term ? source_term(fv.quadrature_point(q)) : 0.0;
-              const double JxW = fv.JxW(q);
-              if (with_jacobian)
-                for (unsigned int j = 0; j < n; ++j)
-                  K_grad_phi[j] = K * fv.shape_grad(j, q);
+              const double JxW = geometry.jxw(q);
               for (unsigned int i = 0; i < n; ++i)
                 {
-                  const Tensor<1, dim> &gi      = fv.shape_grad(i, q);
-                  const double          gi_flux = gi * flux;
-                  b[i] += (kr * gi_flux - src * phi[i]) * JxW;
-                  if (with_jacobian)
+                  const double *g = geometry.grad(q, i);
+                  double        v = 0;
+                  for (unsigned int d = 0; d < dim; ++d)
+                    v += g[d] * flux[d];
+                  gi_flux[i] = v;
+                  b[i] += (kr * v - src * phi[i]) * JxW;
+                }
+              if (with_jacobian)
+                {
+                  // k_r S^q_ij + dk_r/dpsi JxW (grad phi_i . flux) phi_j
+                  const double *S = geometry.stiffness(q);
+                  for (unsigned int i = 0; i < n; ++i)
                     {
-                      const double gi_fluxd = dkr * gi_flux * JxW;
-                      const double krJxW    = kr * JxW;
-                      double      *Ai       = &A[i * n];
+                      const double  gi_fluxd = dkr * JxW * gi_flux[i];
+                      double       *Ai       = &A[i * n];
+                      const double *Si       = &S[i * n];
                       for (unsigned int j = 0; j < n; ++j)
-                        Ai[j] +=
-                          krJxW * (K_grad_phi[j] * gi) + gi_fluxd * phi[j];
+                        Ai[j] += kr * Si[j] + gi_fluxd * phi[j];
                     }
                 }
             }
@@ -380,34 +513,22 @@ namespace seepfail::fem
                     A[i * n + i] += w[i] / dt * c.storage_slope[k][loc[i]];
                 }
             }
-          add_local(cell_index, flags, b.data(), c.local_r);
+          add_local(b.data(), c.local_r);
           if (with_jacobian)
             {
-              if (flags & 2)
+              if (c.flags[cell_index] & 2)
                 {
                   bn = 0;
                   add_boundary_inflow(cell, ff, t, bn);
-                  add_local(cell_index, flags, bn.begin(), c.local_load);
+                  add_local(bn.begin(), c.local_load);
                 }
-              bool constrained = false;
-              for (unsigned int i = 0; i < n && !constrained; ++i)
-                constrained = constraints.is_constrained(
-                  static_cast<types::global_dof_index>(
-                    c.rows[cell_index * n + i]));
-              if (!constrained)
-                MatSetValues(matrix,
-                             n,
-                             &c.rows[cell_index * n],
-                             n,
-                             &c.rows[cell_index * n],
-                             A.data(),
-                             ADD_VALUES);
+              if (!any_constrained(constraints, rows, n))
+                MatSetValues(matrix, n, rows, n, rows, A.data(), ADD_VALUES);
               else
                 {
                   for (unsigned int i = 0; i < n; ++i)
                     {
-                      dofs[i] = static_cast<types::global_dof_index>(
-                        c.rows[cell_index * n + i]);
+                      dofs[i] = static_cast<types::global_dof_index>(rows[i]);
                       for (unsigned int j = 0; j < n; ++j)
                         A_full(i, j) = A[i * n + j];
                     }
@@ -437,6 +558,179 @@ namespace seepfail::fem
     (with_jacobian ? assembly_seconds : residual_seconds) += seconds;
   }
 
+  template <int dim>
+  void
+  RichardsProblem<dim>::assemble_system(const double dt, const double t)
+  {
+    // The modified Picard system (Celia et al. 1990, eq. 16, lumped):
+    //   [int K k_r(psi^m) grad phi_j . grad phi_i + delta_ij w_i (C_i +
+    //    S_s S_w,i)/dt] psi^{m+1}_j = -int K k_r grad z . grad phi_i
+    //   + int f phi_i + int_Gamma q phi_i
+    //   + w_i [C_i psi^m_i - (theta(psi^m_i) - theta(psi^n_i))
+    //          + S_s S_w,i psi^n_i]/dt,
+    // C_i = max(dtheta/dpsi, the minimum capacity), at the nodes.
+    const auto            started = std::chrono::steady_clock::now();
+    AssemblyCache        &c       = cache;
+    const unsigned int    n       = fe.n_dofs_per_cell();
+    const QGauss<dim>     quadrature(fe.degree + 1);
+    const unsigned int    n_q = quadrature.size();
+    const QGauss<dim - 1> q_face(fe.degree + 1);
+    FEValues<dim>         fv(mapping,
+                     fe,
+                     quadrature,
+                     update_gradients | update_JxW_values |
+                       (source_term ? update_quadrature_points
+                                            : update_default));
+    FEFaceValues<dim>     ff(mapping,
+                         fe,
+                         q_face,
+                         update_values | update_JxW_values);
+    matrix = 0;
+    rhs    = 0;
+    std::fill(c.local_r.begin(), c.local_r.end(), 0.0); // (the rhs here)
+    std::fill(c.local_load.begin(), c.local_load.end(), 0.0);
+    const auto local_index = [&c](const types::global_dof_index g) {
+      return c.local_index(g);
+    };
+    const LocalValues psi_values(psi), psi_old_values(psi_old);
+    const double     *psi_a = psi_values.data, *psi_n = psi_old_values.data;
+    for (unsigned int k = 0; k < soils.size(); ++k)
+      {
+        const Soil &s = soils[k];
+        for (const unsigned int l : c.soil_nodes[k])
+          {
+            if (!(psi_n[l] == c.psi_old_seen[k][l]))
+              {
+                c.theta_old[k][l]    = s.water_content(psi_n[l]);
+                c.psi_old_seen[k][l] = psi_n[l];
+              }
+            // C only drives the iteration (the converged step balances
+            // theta itself), so a floor is free: it stops dry nodes,
+            // where C -> 0, from jumping by -(theta^m - theta^n)/C
+            const double C        = std::max(s.moisture_capacity(psi_a[l]),
+                                      parameters.solver.min_capacity);
+            const double th       = s.water_content(psi_a[l]);
+            const double SS       = s.specific_storage * th / s.theta_s;
+            c.storage_slope[k][l] = C + SS; // the diagonal
+            c.storage[k][l] =
+              C * psi_a[l] - (th - c.theta_old[k][l]) + SS * psi_n[l];
+          }
+      }
+
+    std::vector<double>                  A(n * n), psi_c(n);
+    FullMatrix<double>                   A_full(n, n);
+    Vector<double>                       b(n), bn(n);
+    std::vector<types::global_dof_index> dofs(n);
+    CellGeometry<dim>                    geometry(n, n_q);
+    Tensor<1, dim>                       ez;
+    ez[dim - 1] = 1;
+
+    unsigned int cell_index = 0;
+    for (const auto &cell : dof_handler.active_cell_iterators())
+      if (cell->is_locally_owned())
+        {
+          const unsigned int   k = c.soil_index[cell_index];
+          const Soil          &s = soils[k];
+          const Tensor<2, dim> K =
+            conductivity_factor_of(cell) * c.conductivity[k];
+          const Tensor<1, dim> Kez  = K * ez;
+          const unsigned int  *loc  = &c.local_dofs[cell_index * n];
+          PetscInt            *rows = &c.rows[cell_index * n];
+          const auto add_local = [&](const double *v, std::vector<double> &to) {
+            add_cell_to_local(hanging,
+                              loc,
+                              rows,
+                              n,
+                              c.flags[cell_index] & 1,
+                              local_index,
+                              v,
+                              to);
+          };
+          for (unsigned int j = 0; j < n; ++j)
+            psi_c[j] = psi_a[loc[j]];
+          std::fill(A.begin(), A.end(), 0.0);
+          b = 0;
+          fv.reinit(cell);
+          geometry.reinit(fv);
+          geometry.prepare_stiffness(K);
+          for (unsigned int q = 0; q < n_q; ++q)
+            {
+              const double *phi   = &c.shape_values[q * n];
+              double        psi_q = 0;
+              for (unsigned int j = 0; j < n; ++j)
+                psi_q += phi[j] * psi_c[j];
+              const double kr = s.relative_conductivity(psi_q);
+              const double src =
+                source_term ? source_term(fv.quadrature_point(q)) : 0.0;
+              const double  JxW = geometry.jxw(q);
+              const double *S   = geometry.stiffness(q);
+              for (unsigned int i = 0; i < n; ++i)
+                {
+                  const double *g   = geometry.grad(q, i);
+                  double        gKz = 0;
+                  for (unsigned int d = 0; d < dim; ++d)
+                    gKz += g[d] * Kez[d];
+                  b(i) += (-kr * gKz + src * phi[i]) * JxW;
+                  for (unsigned int j = 0; j < n; ++j)
+                    A[i * n + j] += kr * S[i * n + j];
+                }
+            }
+          const double *w = &c.lumped_weights[cell_index * n];
+          for (unsigned int i = 0; i < n; ++i)
+            {
+              A[i * n + i] += w[i] / dt * c.storage_slope[k][loc[i]];
+              b(i) += w[i] / dt * c.storage[k][loc[i]];
+            }
+          if (c.flags[cell_index] & 2)
+            {
+              bn = 0;
+              add_boundary_inflow(cell, ff, t, bn);
+              b += bn;
+              add_local(bn.begin(), c.local_load);
+            }
+          if (!any_constrained(constraints, rows, n))
+            {
+              MatSetValues(matrix, n, rows, n, rows, A.data(), ADD_VALUES);
+              add_local(b.begin(), c.local_r);
+            }
+          else
+            {
+              for (unsigned int i = 0; i < n; ++i)
+                {
+                  dofs[i] = static_cast<types::global_dof_index>(rows[i]);
+                  for (unsigned int j = 0; j < n; ++j)
+                    A_full(i, j) = A[i * n + j];
+                }
+              constraints.distribute_local_to_global(A_full,
+                                                     b,
+                                                     dofs,
+                                                     matrix,
+                                                     rhs);
+            }
+          ++cell_index;
+        }
+    // the unconstrained cells' right-hand side, owned and ghost rows
+    std::vector<PetscInt> local_rows(c.local_r.size());
+    for (unsigned int l = 0; l < c.n_owned; ++l)
+      local_rows[l] = static_cast<PetscInt>(c.first_owned + l);
+    std::copy(c.ghost_rows.begin(),
+              c.ghost_rows.end(),
+              local_rows.begin() + c.n_owned);
+    VecSetValues(rhs,
+                 static_cast<PetscInt>(local_rows.size()),
+                 local_rows.data(),
+                 c.local_r.data(),
+                 ADD_VALUES);
+    matrix.compress(VectorOperation::add);
+    rhs.compress(VectorOperation::add);
+    PETScWrappers::MPI::Vector load(owned, comm);
+    add_local_sums(load, c.local_load, c.n_owned, c.ghost_rows);
+    neumann_load = load;
+    assembly_seconds +=
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - started)
+        .count();
+  }
+
   template void
   RichardsProblem<2>::build_assembly_cache();
   template void
@@ -449,4 +743,8 @@ namespace seepfail::fem
   RichardsProblem<2>::assemble_newton_system(bool, double, double, bool);
   template void
   RichardsProblem<3>::assemble_newton_system(bool, double, double, bool);
+  template void
+  RichardsProblem<2>::assemble_system(double, double);
+  template void
+  RichardsProblem<3>::assemble_system(double, double);
 } // namespace seepfail::fem

@@ -30,7 +30,8 @@ namespace seepfail::fem
       n.second.switches = 0;
     update_boundary_nodes(t_new, false);
     PETScWrappers::MPI::Vector previous(owned, comm);
-    bool picard = parameters.solver.transient_method != "newton";
+    bool picard   = parameters.solver.transient_method != "newton";
+    bool fallback = false; // Picard takes a step Newton lost
     if (!picard) // steady_solver.cc, with the storage term of this step
       {
         stats.converged = newton_iterations(stats,
@@ -47,9 +48,10 @@ namespace seepfail::fem
         if (!stats.converged)
           {
             ++n_newton_fallbacks;
-            picard = true;
-            psi    = psi_old;
-            nodes  = saved;
+            picard   = true;
+            fallback = true;
+            psi      = psi_old;
+            nodes    = saved;
             for (auto &n : nodes)
               n.second.switches = 0;
             update_boundary_nodes(t_new, false);
@@ -107,6 +109,32 @@ namespace seepfail::fem
           {
             stats.converged = true;
             break;
+          }
+        // Back to Newton, once, when Picard has brought the lost step near
+        // its solution (changes below a tenth of the update clip): Picard
+        // only converges linearly from there (box3d, 13 182 cells: 16 of
+        // the 26 iterations of the first step went from 2.4e-2 m to the
+        // 1e-6 m tolerance), Newton quadratically (Picard far from the
+        // solution, Newton near it, as Paniconi & Putti 1994 compare them).
+        // If Newton is lost again, Picard goes on from its own iterate.
+        if (fallback && limit > 0 && switches == 0 &&
+            stats.last_change < 0.1 * limit)
+          {
+            fallback = false;
+            PETScWrappers::MPI::Vector picard_psi(owned, comm);
+            picard_psi              = psi;
+            const auto picard_nodes = nodes;
+            if (newton_iterations(stats,
+                                  parameters.solver.tolerance,
+                                  t_new,
+                                  dt,
+                                  true))
+              {
+                stats.converged = true;
+                break;
+              }
+            psi   = picard_psi;
+            nodes = picard_nodes;
           }
       }
     if (verbose && Utilities::MPI::this_mpi_process(comm) == 0)
