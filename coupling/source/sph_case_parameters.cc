@@ -5,6 +5,7 @@
 #include <seepfail/sph/geometry.h>
 
 #include <algorithm>
+#include <cctype>
 #include <sstream>
 #include <stdexcept>
 
@@ -108,7 +109,8 @@ namespace seepfail::coupling
                   const std::string        &model,
                   const std::string        &density,
                   const std::string        &exponent,
-                  const std::string        &viscosity)
+                  const std::string        &viscosity,
+                  const std::string        &soil_drag)
     {
       prm.declare_entry("Model",
                         model,
@@ -144,6 +146,17 @@ namespace seepfail::coupling
                         "Nugent-Posch cohesion a (P3 eq. 3.2.1) between "
                         "particles of this phase [Pa m^6/kg^2]; the seed "
                         "uses a = 1 for air.");
+      prm.declare_entry(
+        "Soil drag factor",
+        soil_drag,
+        Double(0.0),
+        "With a soil: this fluid's drag with the skeleton as a multiple of "
+        "the water's n^2 rho_w g / k (P3 eqs. 2.5.1-2.5.2) [-].  1 for the "
+        "water.  For air: 0 = no drag; mu_a/mu_w = 0.018 = air flowing "
+        "freely through the pores (Darcy's law with the intrinsic "
+        "permeability); 1 = bubbles trapped in the pores, moving with the "
+        "skeleton (bubbles larger than the pore throats, whose buoyancy is "
+        "far below the capillary entry pressure).");
     }
 
     sph::PhaseProperties
@@ -159,6 +172,16 @@ namespace seepfail::coupling
       p.reference_pressure = prm.get_double("Reference pressure");
       p.viscosity          = prm.get_double("Viscosity");
       p.cohesion           = prm.get_double("Cohesion");
+      p.soil_drag_factor   = prm.get_double("Soil drag factor");
+      // The water's drag is the soil's conductivity (SPH/Soil); a factor
+      // would rescale it behind the user's back.
+      if (p.model == sph::PhaseModel::tait_water && p.soil_drag_factor != 1.0)
+        bad(std::string(1, char(std::toupper(name[0]))) + name.substr(1) +
+              "/Soil drag factor",
+            prm.get("Soil drag factor"),
+            "a 'tait water' phase drags with the soil as its conductivity "
+            "says: the factor must be 1 (set the conductivity in "
+            "subsection Soil)");
       return p;
     }
   } // namespace
@@ -270,10 +293,10 @@ namespace seepfail::coupling
                       "-y; also +x, -x, +y, +z, -z).");
 
     prm.enter_subsection("Water");
-    declare_phase(prm, "tait water", "1000", "7", "1.0e-3");
+    declare_phase(prm, "tait water", "1000", "7", "1.0e-3", "1");
     prm.leave_subsection();
     prm.enter_subsection("Air");
-    declare_phase(prm, "ideal gas", "1.207", "1.403", "1.81e-5");
+    declare_phase(prm, "ideal gas", "1.207", "1.403", "1.81e-5", "0");
     prm.leave_subsection();
     prm.enter_subsection("Soil");
     declare_soil(prm);
@@ -390,6 +413,14 @@ namespace seepfail::coupling
                       "(against the saw-tooth zero-energy mode), 0 = never; "
                       "good for ground at rest, harmful for flowing or "
                       "consolidating soil (solver.h) [-].");
+    prm.declare_entry("Pore water filter interval",
+                      "0",
+                      Integer(0),
+                      "Steps between linear MLS filters of the pore water's "
+                      "true density rho/n (against the row-to-row pressure "
+                      "saw-tooth of the pore water; a linear pressure field, "
+                      "hydrostatic or steady seepage, passes unchanged), 0 = "
+                      "never [-].");
     prm.leave_subsection();
 
     prm.enter_subsection("Failure monitor");
@@ -659,6 +690,8 @@ namespace seepfail::coupling
     n.soil_av_alpha = prm.get_double("Soil artificial viscosity alpha");
     n.soil_stress_filter_interval =
       static_cast<unsigned>(prm.get_integer("Soil stress filter interval"));
+    n.pore_water_filter_interval =
+      static_cast<unsigned>(prm.get_integer("Pore water filter interval"));
     prm.leave_subsection();
 
     prm.enter_subsection("Failure monitor");

@@ -468,6 +468,7 @@ namespace seepfail::sph
     p.max_time_step                   = n.max_time_step;
     p.soil_artificial_viscosity.alpha = n.soil_av_alpha;
     p.stress_filter_interval          = n.soil_stress_filter_interval;
+    p.pore_water_filter_interval      = n.pore_water_filter_interval;
     for (const auto &b : c.pressure_boundaries)
       {
         PressureBoundary<dim> pbnd;

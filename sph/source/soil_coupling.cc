@@ -310,6 +310,89 @@ namespace seepfail::sph
 
   template <int dim>
   void
+  Solver<dim>::smooth_pore_water()
+  {
+    // Linear MLS filter of the pore water's true density t = rho / n (its
+    // pressure through the equation of state), the fit of
+    // smooth_soil_stress() (Dilts 1999; Colagrossi & Landrini 2003, section
+    // 3.4, filter the density of free water the same way):
+    //   t_i = sum_j w_j (beta . p_j) t_j,  beta = M^-1 e_1,
+    //   M = sum_j w_j p_j p_j^T,  w_j = V_j W_ij,  p_j = (1, (x_j - x_i)/h),
+    // over the water particles of the same phase, pore and free water
+    // (t is continuous across the ground surface, n is not).  A linear
+    // field (hydrostatic, steady one-dimensional seepage) passes
+    // unchanged also in the kernels truncated by walls and the free
+    // surface, where a Shepard average would leave a lasting change (the
+    // water in a tight soil cannot flow back to undo it, normalise_density()
+    // hence leaves pore water out); the row-to-row saw-tooth of the pore
+    // pressure, which a linear fit cannot carry, is removed.  Particle
+    // masses do not change.
+    using K               = CubicSplineKernel<dim>;
+    using Mat             = Eigen::Matrix<double, dim + 1, dim + 1>;
+    using Vp              = Eigen::Matrix<double, dim + 1, 1>;
+    const std::size_t n   = ps.size();
+    const double      h0  = prm.h_factor * prm.dp;
+    const double      w0  = K::value(0.0, h0);
+    const std::size_t cap = nbr_cap;
+    thread_scratch.resize(n);
+    double *rho_new = thread_scratch.data();
+#pragma omp parallel for schedule(static) if (n > parallel_threshold)
+    for (std::size_t i = 0; i < n; ++i)
+      {
+        rho_new[i] = ps.rho[i];
+        if (ps.kind[i] != ParticleKind::fluid || soil_phase[ps.phase[i]] ||
+            phase_table[ps.phase[i]].model != PhaseModel::tait_water ||
+            !(ps.porosity[i] < 1.0))
+          continue;
+        const auto           phase_i = ps.phase[i];
+        const std::uint32_t *list    = nbr.data() + i * cap;
+        Vp                   pi      = Vp::Zero();
+        pi[0]                        = 1.0;
+        const double wi              = ps.m[i] / ps.rho[i] * w0;
+        Mat          M               = wi * pi * pi.transpose();
+        for (std::uint32_t q = 0; q < nbr_count[i]; ++q)
+          {
+            const std::uint32_t j = list[q];
+            if (ps.kind[j] != ParticleKind::fluid || ps.phase[j] != phase_i)
+              continue;
+            const Vec<dim> d  = ps.x[j] - ps.x[i];
+            const double   r2 = d.squaredNorm();
+            if (r2 >= 4.0 * h0 * h0)
+              continue;
+            Vp pj;
+            pj[0]                   = 1.0;
+            pj.template tail<dim>() = d / h0;
+            M += ps.m[j] / ps.rho[j] * K::value(std::sqrt(r2), h0) * pj *
+                 pj.transpose();
+          }
+        Vp beta = Vp::Zero();
+        beta[0] = 1.0 / M(0, 0); // Shepard
+        const Eigen::LDLT<Mat> ldlt(M);
+        if (ldlt.info() == Eigen::Success && ldlt.isPositive() &&
+            std::abs(ldlt.vectorD().minCoeff()) > 0.05 * M(0, 0))
+          beta = ldlt.solve(Vp::Unit(0));
+        double t = wi * beta[0] * ps.rho[i] / ps.porosity[i];
+        for (std::uint32_t q = 0; q < nbr_count[i]; ++q)
+          {
+            const std::uint32_t j = list[q];
+            if (ps.kind[j] != ParticleKind::fluid || ps.phase[j] != phase_i)
+              continue;
+            const Vec<dim> d  = ps.x[j] - ps.x[i];
+            const double   r2 = d.squaredNorm();
+            if (r2 >= 4.0 * h0 * h0)
+              continue;
+            const double w = ps.m[j] / ps.rho[j] * K::value(std::sqrt(r2), h0) *
+                             (beta[0] + beta.template tail<dim>().dot(d / h0));
+            t += w * ps.rho[j] / ps.porosity[j];
+          }
+        if (t > 0)
+          rho_new[i] = ps.porosity[i] * t;
+      }
+    ps.rho.swap(thread_scratch);
+  }
+
+  template <int dim>
+  void
   Solver<dim>::soil_stress_gradients()
   {
     // grad sigma_i = G_i^-1 sum_j V_j (sigma_j - sigma_i) (x) grad_i W_ij,
@@ -507,6 +590,14 @@ namespace seepfail::sph
     const double      h0  = prm.h_factor * prm.dp;
     const double      w0  = K::value(0.0, h0);
     const std::size_t cap = nbr_cap;
+    // The water's density, for the drag of every pore fluid.
+    double water_rho0 = 1000.0;
+    for (const auto &ph : phase_table)
+      if (ph.model == PhaseModel::tait_water)
+        {
+          water_rho0 = ph.rho0;
+          break;
+        }
     kick_scratch.resize(n);
 #pragma omp parallel for schedule(static) if (n > parallel_threshold)
     for (std::size_t i = 0; i < n; ++i)
@@ -519,7 +610,9 @@ namespace seepfail::sph
         const auto &ph_i   = phase_table[ps.phase[i]];
         const bool  soil_i = soil_phase[ps.phase[i]];
         Vec<dim>    v_new  = ps.v[i] + half_dt * ps.a[i];
-        const bool  drags  = soil_i || ph_i.model == PhaseModel::tait_water;
+        // A pore fluid drags with the skeleton by its soil_drag_factor
+        // (materials.h): the water by 1, a gas by its choice (0: none).
+        const bool drags = soil_i || ph_i.soil_drag_factor > 0;
         if (!drags)
           {
             kick_scratch[i] = v_new;
@@ -527,7 +620,11 @@ namespace seepfail::sph
           }
         const std::uint32_t *list = nbr.data() + i * cap;
         const float         *W    = pair_w.data() + i * cap;
-        double   s_other = 0, rho_other = 0, k_sum = 0, rho_w0 = ph_i.rho0;
+        // The drag n^2 rho_w g / k is the water's, for every pore fluid
+        // (scaled by the fluid's factor): rho_w is the water's density.
+        double s_other = 0, rho_other = 0, k_sum = 0, f_sum = 0,
+               rho_w0 =
+                 ph_i.model == PhaseModel::tait_water ? ph_i.rho0 : water_rho0;
         double   s_fluid = soil_i ? 0.0 : volume[i] * w0;
         Vec<dim> v_sum = Vec<dim>::Zero(), a_sum = Vec<dim>::Zero();
         for (std::uint32_t q = 0; q < nbr_count[i]; ++q)
@@ -542,13 +639,15 @@ namespace seepfail::sph
                   s_fluid += volume[j] * double(W[q]);
                 continue;
               }
-            const double w  = W[q];
-            const double vw = volume[j] * w;
-            if (soil_i &&
-                phase_table[ps.phase[j]].model != PhaseModel::tait_water)
-              continue; // no drag with a gas
+            const double w    = W[q];
+            const double vw   = volume[j] * w;
+            const auto  &ph_j = phase_table[ps.phase[j]];
+            if (soil_i && !(ph_j.soil_drag_factor > 0))
+              continue; // a pore fluid without drag (a free gas)
+            if (soil_i && ph_j.model == PhaseModel::tait_water)
+              rho_w0 = ph_j.rho0;
             if (soil_i)
-              rho_w0 = phase_table[ps.phase[j]].rho0;
+              f_sum += vw * ph_j.soil_drag_factor;
             s_other += vw;
             rho_other += ps.m[j] * w;
             v_sum += vw * ps.v[j];
@@ -563,8 +662,13 @@ namespace seepfail::sph
             // coverage of the fluid particle's kernel.
             const double chi =
               soil_i ? 1.0 : std::min(1.0, s_other / (full_coverage * s_fluid));
+            // The factor of the pore fluid: its own, or for a soil particle
+            // the mean over its pore-fluid neighbours (exactly 1 with water
+            // alone).
+            const double factor =
+              soil_i ? f_sum / s_other : ph_i.soil_drag_factor;
             const double beta =
-              chi * drag_coefficient(ps.porosity[i], rho_w0, k);
+              chi * factor * drag_coefficient(ps.porosity[i], rho_w0, k);
             Vec<dim> v_s = soil_i ? ps.v[i] : v_o, v_f = soil_i ? v_o : ps.v[i];
             const Vec<dim> a_s = soil_i ? ps.a[i] : a_o,
                            a_f = soil_i ? a_o : ps.a[i];
@@ -593,6 +697,7 @@ namespace seepfail::sph
   template void Solver<D>::soil_stress(double);     \
   template void Solver<D>::soil_interactions();     \
   template void Solver<D>::smooth_soil_stress();    \
+  template void Solver<D>::smooth_pore_water();     \
   template void Solver<D>::soil_stress_gradients(); \
   template void Solver<D>::kick_with_drag(double);
   SEEPFAIL_SOIL_INSTANTIATE(2)

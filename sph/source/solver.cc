@@ -938,6 +938,9 @@ namespace seepfail::sph
       smooth_soil_stress();
     if (has_soil)
       soil_porosity(false);
+    if (has_soil && prm.pore_water_filter_interval > 0 &&
+        steps % prm.pore_water_filter_interval == 0)
+      smooth_pore_water();
     update_pressure();
     wall_pressure();
     if (has_soil)

@@ -291,3 +291,38 @@ TEST(SoilCaseFile, ShippedCapillaryRiseCaseHasSuction)
               0.0310269,
               1e-6);
 }
+
+// The drag of a pore fluid with the soil (materials.h, soil_drag_factor):
+// water 1, air 0 by default; the bubble case traps its air (1) and filters
+// the pore water; a water factor other than 1 is refused, naming the entry.
+TEST(SoilCaseFile, SoilDragFactorsAndThePoreWaterFilter)
+{
+  const seepfail::coupling::Case column(write_case("drag.prm", column_case()));
+  for (const auto &p : column.sph().phases)
+    if (p.model == PhaseModel::tait_water)
+      EXPECT_EQ(p.soil_drag_factor, 1.0);
+    else if (p.model == PhaseModel::ideal_gas)
+      EXPECT_EQ(p.soil_drag_factor, 0.0);
+  EXPECT_EQ(column.sph().numerics.pore_water_filter_interval, 0u);
+
+  const seepfail::coupling::Case bubbles(
+    fs::path(SEEPFAIL_SOURCE_DIR) /
+    "apps/cases/sph_sheet_pile_loose_bubbles.prm");
+  bool air = false;
+  for (const auto &p : bubbles.sph().phases)
+    if (p.model == PhaseModel::ideal_gas)
+      {
+        EXPECT_EQ(p.soil_drag_factor, 1.0);
+        air = true;
+      }
+  EXPECT_TRUE(air);
+  EXPECT_EQ(bubbles.sph().numerics.pore_water_filter_interval, 20u);
+
+  const auto m = error_of(write_case(
+    "bad_drag.prm",
+    column_case("",
+                "  subsection Water\n    set Soil drag factor = 0.5\n  "
+                "end\n")));
+  EXPECT_NE(m.find("'Water/Soil drag factor'"), std::string::npos) << m;
+  EXPECT_NE(m.find("must be 1"), std::string::npos) << m;
+}

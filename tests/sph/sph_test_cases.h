@@ -39,6 +39,7 @@ namespace seepfail::sph::testing
     p.gamma              = 1.403; // P3 eq. 2.4.2
     p.reference_pressure = reference_pressure;
     p.viscosity          = 1.81e-5; // P3 3.2
+    p.soil_drag_factor   = 0.0;     // no drag with a soil (materials.h)
     return p;
   }
 

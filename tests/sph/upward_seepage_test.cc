@@ -46,11 +46,14 @@ namespace
   };
 
   SeepageResult
-  run_upward_seepage(const double i_over_icr, const double t_end)
+  run_upward_seepage(const double       i_over_icr,
+                     const double       t_end,
+                     const unsigned int pore_water_filter = 0)
   {
     SeepageBlockOptions o; // L 0.05, H 0.1, Hw 0.03, dp 5 mm
-    o.i_over_icr    = i_over_icr;
-    auto          b = upward_seepage_block(o, water(20.0), soil(1e-4));
+    o.i_over_icr = i_over_icr;
+    auto b       = upward_seepage_block(o, water(20.0), soil(1e-4));
+    b.prm.pore_water_filter_interval = pore_water_filter;
     SeepageResult r;
     r.i_cr = b.i_cr;
     std::vector<double> y0;
@@ -80,6 +83,7 @@ namespace
     r.mean_rise = sum / n - mean_y0;
     r.mean_soil_v_y /= n;
     std::cout << "upward seepage i/i_cr = " << i_over_icr << " (i_cr " << r.i_cr
+              << ", pore water filter every " << pore_water_filter << " steps"
               << "), t = " << t_end << " s: mean rise " << r.mean_rise / o.dp
               << " dp, mean soil v_y " << r.mean_soil_v_y
               << " m/s, max soil speed " << r.max_soil_v << " m/s, "
@@ -115,4 +119,23 @@ TEST(UpwardSeepage, DISABLED_OnsetWithinFivePercentOfCriticalGradient)
   const double dp = 0.005;
   EXPECT_LT(run_upward_seepage(0.95, 0.2).mean_rise, 0.01 * dp);
   EXPECT_GT(run_upward_seepage(1.05, 0.2).mean_rise, 0.05 * dp);
+}
+
+// With the pore water's pressure saw-tooth filtered (linear MLS of rho/n
+// every 20 steps, Solver::smooth_pore_water(), as in the sheet-pile cases)
+// the ground holds at 0.95 i_cr, and heaves at 1.2 i_cr.  Measured (t = 0.2
+// s, mean rise in dp, mean soil v_y at the end): 0.95 i_cr -9.4e-5
+// (-3.7e-6 m/s; unfiltered 0.027 dp, 1.2e-3 m/s), 1.05 i_cr 0.024 and at
+// rest (unfiltered 0.092), 1.1 i_cr 0.051 and at rest, 1.2 i_cr 0.105
+// (1.2e-3 m/s, rising).  Below i_cr the filter removes the noise that let
+// the top of the column creep; above it the column lifts by a fraction of
+// dp and stops up to 1.1 i_cr: the heave needs water to follow the soil
+// through the inflow layer, and how fast that layer lets it is not
+// checked (see the disabled test above), so the onset is bracketed here
+// as (0.95, 1.2] i_cr, not within 5 %.
+TEST(UpwardSeepage, FilteredGroundHoldsAtNinetyFivePercentAndHeavesAbove)
+{
+  const double dp = 0.005;
+  EXPECT_LT(run_upward_seepage(0.95, 0.2, 20).mean_rise, 0.01 * dp);
+  EXPECT_GT(run_upward_seepage(1.2, 0.2, 20).mean_rise, 0.05 * dp);
 }

@@ -115,6 +115,9 @@ namespace seepfail::sph
     /** Steps between linear MLS filters of the soil stress, 0 = never
      *  (SolverParameters::stress_filter_interval). */
     unsigned int soil_stress_filter_interval = 0;
+    /** Steps between linear MLS filters of the pore water's true density,
+     *  0 = never (SolverParameters::pore_water_filter_interval). */
+    unsigned int pore_water_filter_interval = 0;
   };
 
   /**

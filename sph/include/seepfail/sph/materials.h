@@ -118,6 +118,19 @@ namespace seepfail::sph
     double      reference_pressure = 1.0e5;  ///< gas p0 [Pa] (ideal gas only)
     double      viscosity          = 1.0e-3; ///< dynamic viscosity mu [Pa s]
     double      cohesion           = 0.0;    ///< Nugent-Posch a [Pa m^6/kg^2]
+    /** Pore fluids only: the drag of this phase with a soil skeleton as a
+     *  multiple of the water's n^2 rho_w g / k (P3 eqs. 2.5.1-2.5.2).
+     *  Darcy's law with the skeleton's intrinsic permeability
+     *  kappa = k mu_w / (rho_w g) (Bear 1972, section 5.10) gives mu/mu_w
+     *  for any fluid: about 0.018 for air flowing freely through the
+     *  pores.  1 holds a bubble in the pores as the pore water is held:
+     *  a bubble larger than the pore throats is trapped, its buoyancy
+     *  across a diameter d, rho_w g d, being far below the capillary entry
+     *  pressure 4 sigma / d_throat (Young-Laplace; for Toyoura sand,
+     *  d_throat ~ 0.05 mm, 5.8 kPa against 0.2 kPa for d = 20 mm), and it
+     *  moves with the skeleton it lifts (the seed's P1 4.2: the soil at
+     *  the top and bottom of a bubble moves with it).  0: no drag. */
+    double soil_drag_factor = 1.0;
     /** @name Soil phase only (model soil)
      *  For a soil phase rho0 is the grain density \f$ \rho_s = G_s\rho_w
      *  \f$; a soil particle carries the partial (dry bulk) density

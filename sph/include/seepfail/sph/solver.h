@@ -145,7 +145,10 @@ namespace seepfail::sph
      *  and the Terzaghi column from 4.5 % to 33 % of u0 at T_v = 0.1, as
      *  the filtered stress no longer matches the skeleton's strain.  Off
      *  by default. */
-    unsigned int stress_filter_interval    = 0;
+    unsigned int stress_filter_interval = 0;
+    /** Steps between linear MLS filters of the pore water's true density
+     *  rho / n (0: never; Solver::smooth_pore_water()). */
+    unsigned int pore_water_filter_interval = 0;
     double       xsph_epsilon              = 0.0; ///< XSPH epsilon [-], 0 = off
     bool         variable_smoothing_length = false; ///< P3 eq. 2.9.1
     bool         laminar_viscosity         = true;  ///< Morris term on/off
@@ -352,6 +355,10 @@ namespace seepfail::sph
      *  mode. */
     void
     smooth_soil_stress();
+    /** Linear MLS filter of the pore water's true density (every
+     *  pore_water_filter_interval steps) against the pressure saw-tooth. */
+    void
+    smooth_pore_water();
     /** Half kick with the soil-water drag relaxed exactly. */
     void
     kick_with_drag(double half_dt);
