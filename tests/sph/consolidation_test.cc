@@ -225,7 +225,11 @@ namespace
 // E_oed = 16 MPa, alpha 1: 4.4 % / 15 %; E_oed = 64 MPa (storage-dominated,
 // n E_oed / K_w = 4): 20 % / 58 %; E_oed = 0.4 MPa, c0 = 40 m/s, k = 1.8e-4
 // m/s: 8.4 % / 46 %; the soil stress filter every 20 steps: 48 % / 133 %
-// (Shepard), 33 % / 84 % (linear MLS).
+// (Shepard), 33 % / 84 % (linear MLS); the pore-water filter
+// (SolverParameters::pore_water_filter_interval, linear MLS of rho/n)
+// every 20 steps: 8.9 % / 6.0 %, every 5 steps: 23 % / 22 % (the fit
+// flattens the curved profile near the drained top, a numerical
+// dissipation on top of the consolidation's).
 TEST(Consolidation, DISABLED_TerzaghiExcessPorePressureWithinTwoPercentOfLoad)
 {
   const auto r = run_consolidation({0.1, 0.5});
