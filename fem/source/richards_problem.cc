@@ -1,5 +1,6 @@
-// The Richards solver: mesh, soils, boundary nodes, modified Picard
-// assembly, adaptive time stepping (see richards_problem.h).
+// The Richards solver: mesh, soils, boundary nodes, constraints, the
+// linear solve (see richards_problem.h; the assemblies are in
+// richards_assembly.cc, the time stepping in richards_time_loop.cc).
 #include <seepfail/fem/richards_problem.h>
 
 #include <deal.II/base/quadrature_lib.h>
