@@ -35,6 +35,73 @@ namespace seepfail::sph
 
     /** Porosities are kept in [n_min, 1]: a crushed soil still has pores. */
     constexpr double n_min = 0.02;
+
+    /**
+     * Linear moving-least-squares fit at particle @p i of a field over the
+     * neighbours in @p list that @p include accepts (Dilts 1999; Nguyen et
+     * al. 2017 for the soil stress).  With weights w_j = V_j W_ij and p_j =
+     * (1, (x_j - x_i)/h) the fit is
+     *   f_i = sum_j w_j (beta . p_j) f_j,  beta = M^-1 e_1,
+     *   M = sum_j w_j p_j p_j^T  (particle i included):
+     * a linear field is reproduced exactly, also in kernels truncated by
+     * walls and free surfaces, where a Shepard average is biased toward the
+     * interior.  A near-singular M (fewer than a row of neighbours) gives
+     * the Shepard average.
+     */
+    template <int dim, typename T, typename Include, typename Field>
+    T
+    linear_mls_fit(const ParticleSet<dim> &ps,
+                   const std::size_t       i,
+                   const std::uint32_t    *list,
+                   const std::uint32_t     count,
+                   const double            h0,
+                   const Include          &include,
+                   const Field            &field)
+    {
+      using K         = CubicSplineKernel<dim>;
+      using Mat       = Eigen::Matrix<double, dim + 1, dim + 1>;
+      using Vp        = Eigen::Matrix<double, dim + 1, 1>;
+      Vp pi           = Vp::Zero();
+      pi[0]           = 1.0;
+      const double wi = ps.m[i] / ps.rho[i] * K::value(0.0, h0);
+      Mat          M  = wi * pi * pi.transpose();
+      for (std::uint32_t q = 0; q < count; ++q)
+        {
+          const std::uint32_t j = list[q];
+          if (!include(j))
+            continue;
+          const Vec<dim> d  = ps.x[j] - ps.x[i];
+          const double   r2 = d.squaredNorm();
+          if (r2 >= 4.0 * h0 * h0)
+            continue;
+          Vp pj;
+          pj[0]                   = 1.0;
+          pj.template tail<dim>() = d / h0;
+          M += ps.m[j] / ps.rho[j] * K::value(std::sqrt(r2), h0) * pj *
+               pj.transpose();
+        }
+      Vp beta = Vp::Zero();
+      beta[0] = 1.0 / M(0, 0); // Shepard
+      const Eigen::LDLT<Mat> ldlt(M);
+      if (ldlt.info() == Eigen::Success && ldlt.isPositive() &&
+          std::abs(ldlt.vectorD().minCoeff()) > 0.05 * M(0, 0))
+        beta = ldlt.solve(Vp::Unit(0));
+      T f = wi * beta[0] * field(i);
+      for (std::uint32_t q = 0; q < count; ++q)
+        {
+          const std::uint32_t j = list[q];
+          if (!include(j))
+            continue;
+          const Vec<dim> d  = ps.x[j] - ps.x[i];
+          const double   r2 = d.squaredNorm();
+          if (r2 >= 4.0 * h0 * h0)
+            continue;
+          const double w = ps.m[j] / ps.rho[j] * K::value(std::sqrt(r2), h0) *
+                           (beta[0] + beta.template tail<dim>().dot(d / h0));
+          f += w * field(j);
+        }
+      return f;
+    }
   } // namespace
 
   template <int dim>
@@ -236,75 +303,32 @@ namespace seepfail::sph
   Solver<dim>::smooth_soil_stress()
   {
     // Stress regularisation by a linear moving-least-squares fit over the
-    // soil neighbours (Nguyen et al. 2017, Landslides 14, 69-81; Dilts
-    // 1999 for the MLS kernel): collocated SPH has a zero-energy mode, rows
-    // moving in alternation give no velocity gradient, that leaves a
-    // saw-tooth in the stress.  The fit reproduces a linear stress field
-    // exactly (the geostatic sigma' = gamma' z included), also in the
-    // truncated kernels at the free surface and the walls where a Shepard
-    // average is biased toward the interior.  With weights w_j = V_j W_ij and
-    // p_j = (1, x_j - x_i), the filtered value is
-    //   sigma_i = sum_j w_j (beta . p_j) sigma_j,  beta = M^-1 e_1,
-    //   M = sum_j w_j p_j p_j^T;
-    // a particle whose moment matrix is near singular (fewer than a row of
-    // neighbours) keeps the Shepard average.
-    using K               = CubicSplineKernel<dim>;
-    using Mat             = Eigen::Matrix<double, dim + 1, dim + 1>;
-    using Vp              = Eigen::Matrix<double, dim + 1, 1>;
+    // soil neighbours (linear_mls_fit(); Nguyen et al. 2017, Landslides 14,
+    // 69-81): collocated SPH has a zero-energy mode, rows moving in
+    // alternation give no velocity gradient, that leaves a saw-tooth in the
+    // stress.  The fit reproduces a linear stress field exactly (the
+    // geostatic sigma' = gamma' z included).
     const std::size_t n   = ps.size();
     const double      h0  = prm.h_factor * prm.dp;
-    const double      w0  = K::value(0.0, h0);
     const std::size_t cap = nbr_cap;
     stress_scratch.resize(n);
+    const auto soil = [&](const std::uint32_t j) {
+      return ps.kind[j] == ParticleKind::fluid && soil_phase[ps.phase[j]];
+    };
+    const auto stress = [&](const std::size_t j) -> const Tensor3 & {
+      return ps.stress[j];
+    };
 #pragma omp parallel for schedule(static) if (n > parallel_threshold)
     for (std::size_t i = 0; i < n; ++i)
-      {
-        stress_scratch[i] = ps.stress[i];
-        if (ps.kind[i] != ParticleKind::fluid || !soil_phase[ps.phase[i]])
-          continue;
-        const std::uint32_t *list = nbr.data() + i * cap;
-        // Moment matrix in coordinates scaled by h (conditioning).
-        Vp pi     = Vp::Zero();
-        pi[0]     = 1.0;
-        double wi = ps.m[i] / ps.rho[i] * w0;
-        Mat    M  = wi * pi * pi.transpose();
-        for (std::uint32_t q = 0; q < nbr_count[i]; ++q)
-          {
-            const std::uint32_t j = list[q];
-            if (ps.kind[j] != ParticleKind::fluid || !soil_phase[ps.phase[j]])
-              continue;
-            const Vec<dim> d  = ps.x[j] - ps.x[i];
-            const double   r2 = d.squaredNorm();
-            if (r2 >= 4.0 * h0 * h0)
-              continue;
-            Vp pj;
-            pj[0]                   = 1.0;
-            pj.template tail<dim>() = d / h0;
-            M += ps.m[j] / ps.rho[j] * K::value(std::sqrt(r2), h0) * pj *
-                 pj.transpose();
-          }
-        Vp beta = Vp::Zero();
-        beta[0] = 1.0 / M(0, 0); // Shepard
-        const Eigen::LDLT<Mat> ldlt(M);
-        if (ldlt.info() == Eigen::Success && ldlt.isPositive() &&
-            std::abs(ldlt.vectorD().minCoeff()) > 0.05 * M(0, 0))
-          beta = ldlt.solve(Vp::Unit(0));
-        Tensor3 s = wi * beta[0] * ps.stress[i];
-        for (std::uint32_t q = 0; q < nbr_count[i]; ++q)
-          {
-            const std::uint32_t j = list[q];
-            if (ps.kind[j] != ParticleKind::fluid || !soil_phase[ps.phase[j]])
-              continue;
-            const Vec<dim> d  = ps.x[j] - ps.x[i];
-            const double   r2 = d.squaredNorm();
-            if (r2 >= 4.0 * h0 * h0)
-              continue;
-            const double w = ps.m[j] / ps.rho[j] * K::value(std::sqrt(r2), h0) *
-                             (beta[0] + beta.template tail<dim>().dot(d / h0));
-            s += w * ps.stress[j];
-          }
-        stress_scratch[i] = s;
-      }
+      stress_scratch[i] = soil(std::uint32_t(i))
+                            ? linear_mls_fit<dim, Tensor3>(ps,
+                                                           i,
+                                                           nbr.data() + i * cap,
+                                                           nbr_count[i],
+                                                           h0,
+                                                           soil,
+                                                           stress)
+                            : ps.stress[i];
     ps.stress.swap(stress_scratch);
   }
 
@@ -312,30 +336,26 @@ namespace seepfail::sph
   void
   Solver<dim>::smooth_pore_water()
   {
-    // Linear MLS filter of the pore water's true density t = rho / n (its
-    // pressure through the equation of state), the fit of
-    // smooth_soil_stress() (Dilts 1999; Colagrossi & Landrini 2003, section
-    // 3.4, filter the density of free water the same way):
-    //   t_i = sum_j w_j (beta . p_j) t_j,  beta = M^-1 e_1,
-    //   M = sum_j w_j p_j p_j^T,  w_j = V_j W_ij,  p_j = (1, (x_j - x_i)/h),
-    // over the water particles of the same phase, pore and free water
-    // (t is continuous across the ground surface, n is not).  A linear
-    // field (hydrostatic, steady one-dimensional seepage) passes
+    // Linear MLS fit (linear_mls_fit(); Colagrossi & Landrini 2003, section
+    // 3.4, filter the density of free water the same way) of the pore
+    // water's true density t = rho / n (its pressure through the equation
+    // of state) over the water particles of the same phase, pore and free
+    // water (t is continuous across the ground surface, n is not).  A
+    // linear field (hydrostatic, steady one-dimensional seepage) passes
     // unchanged also in the kernels truncated by walls and the free
     // surface, where a Shepard average would leave a lasting change (the
     // water in a tight soil cannot flow back to undo it, normalise_density()
     // hence leaves pore water out); the row-to-row saw-tooth of the pore
     // pressure, which a linear fit cannot carry, is removed.  Particle
     // masses do not change.
-    using K               = CubicSplineKernel<dim>;
-    using Mat             = Eigen::Matrix<double, dim + 1, dim + 1>;
-    using Vp              = Eigen::Matrix<double, dim + 1, 1>;
     const std::size_t n   = ps.size();
     const double      h0  = prm.h_factor * prm.dp;
-    const double      w0  = K::value(0.0, h0);
     const std::size_t cap = nbr_cap;
     thread_scratch.resize(n);
-    double *rho_new = thread_scratch.data();
+    double    *rho_new      = thread_scratch.data();
+    const auto true_density = [&](const std::size_t j) {
+      return ps.rho[j] / ps.porosity[j];
+    };
 #pragma omp parallel for schedule(static) if (n > parallel_threshold)
     for (std::size_t i = 0; i < n; ++i)
       {
@@ -344,47 +364,17 @@ namespace seepfail::sph
             phase_table[ps.phase[i]].model != PhaseModel::tait_water ||
             !(ps.porosity[i] < 1.0))
           continue;
-        const auto           phase_i = ps.phase[i];
-        const std::uint32_t *list    = nbr.data() + i * cap;
-        Vp                   pi      = Vp::Zero();
-        pi[0]                        = 1.0;
-        const double wi              = ps.m[i] / ps.rho[i] * w0;
-        Mat          M               = wi * pi * pi.transpose();
-        for (std::uint32_t q = 0; q < nbr_count[i]; ++q)
-          {
-            const std::uint32_t j = list[q];
-            if (ps.kind[j] != ParticleKind::fluid || ps.phase[j] != phase_i)
-              continue;
-            const Vec<dim> d  = ps.x[j] - ps.x[i];
-            const double   r2 = d.squaredNorm();
-            if (r2 >= 4.0 * h0 * h0)
-              continue;
-            Vp pj;
-            pj[0]                   = 1.0;
-            pj.template tail<dim>() = d / h0;
-            M += ps.m[j] / ps.rho[j] * K::value(std::sqrt(r2), h0) * pj *
-                 pj.transpose();
-          }
-        Vp beta = Vp::Zero();
-        beta[0] = 1.0 / M(0, 0); // Shepard
-        const Eigen::LDLT<Mat> ldlt(M);
-        if (ldlt.info() == Eigen::Success && ldlt.isPositive() &&
-            std::abs(ldlt.vectorD().minCoeff()) > 0.05 * M(0, 0))
-          beta = ldlt.solve(Vp::Unit(0));
-        double t = wi * beta[0] * ps.rho[i] / ps.porosity[i];
-        for (std::uint32_t q = 0; q < nbr_count[i]; ++q)
-          {
-            const std::uint32_t j = list[q];
-            if (ps.kind[j] != ParticleKind::fluid || ps.phase[j] != phase_i)
-              continue;
-            const Vec<dim> d  = ps.x[j] - ps.x[i];
-            const double   r2 = d.squaredNorm();
-            if (r2 >= 4.0 * h0 * h0)
-              continue;
-            const double w = ps.m[j] / ps.rho[j] * K::value(std::sqrt(r2), h0) *
-                             (beta[0] + beta.template tail<dim>().dot(d / h0));
-            t += w * ps.rho[j] / ps.porosity[j];
-          }
+        const auto phase_i = ps.phase[i];
+        const auto water   = [&](const std::uint32_t j) {
+          return ps.kind[j] == ParticleKind::fluid && ps.phase[j] == phase_i;
+        };
+        const double t = linear_mls_fit<dim, double>(ps,
+                                                     i,
+                                                     nbr.data() + i * cap,
+                                                     nbr_count[i],
+                                                     h0,
+                                                     water,
+                                                     true_density);
         if (t > 0)
           rho_new[i] = ps.porosity[i] * t;
       }

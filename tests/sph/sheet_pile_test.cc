@@ -86,9 +86,12 @@ namespace
 // times the time T_d ~ 0.1 s in which the pore pressure follows the head
 // (the case file's comment), starting from the hydrostatic state of each
 // side.  Measured (pore-water filter on, as in the case file): 130 mm
-// stood (prism uplift 0.32 mm at 0.8 s, at rest), 150 mm failed at 0.66 s;
-// also 140 mm stood 0.8 s (0.87 mm) and failed at 1.0 s, 160 mm failed at
-// 0.32 s: dH_cr in (140, 150] mm, -1.4 to +5.6 % of the experiment's.  The
+// stood (prism uplift 0.32 mm at 0.8 s, at rest), 150 mm failed at 0.73 s
+// (0.66 s before the filter's sums changed their rounding order: this
+// near the critical head the failure time is that sensitive, hence the
+// margin of the hold); also 140 mm stood 0.8 s (0.87 mm) and failed at 1.0
+// s, 160 mm failed at 0.32 s: dH_cr in (140, 150] mm, -1.4 to +5.6 % of the
+// experiment's.  The
 // FEM's Terzaghi prism in the same tank gives 121 mm
 // (apps/cases/sheet_pile_raising.prm).
 TEST(SheetPileSph, LooseGroundCriticalHeadWithinTenPercentOfMeasured)
