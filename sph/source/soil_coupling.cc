@@ -543,7 +543,12 @@ namespace seepfail::sph
                              ? Mat(Mat::Identity())
                              : Mat(Mat::Identity() - 2.0 * nB * nB.transpose());
             Mat       sw = si;
-            if (ps.kind[j] == ParticleKind::wall)
+            // Continued also into a side layer (a pressure boundary with a
+            // horizontal normal, the cut face of a staged hand-off region):
+            // there the mirror sigma_i misses the geostatic gradient as a
+            // side wall's would.
+            if (ps.kind[j] == ParticleKind::wall ||
+                (nB.squaredNorm() > 0 && std::abs(nB[dim - 1]) < 0.5))
               for (int k = 0; k < dim; ++k)
                 sw -= rij[k] * stress_gradient[i][k];
             // Beyond the soil's free surface (a wall above the ground beside

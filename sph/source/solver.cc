@@ -180,6 +180,14 @@ namespace seepfail::sph
   const Vec<dim> *
   Solver<dim>::inflow_normal_of(const std::size_t i) const
   {
+    const auto *b = open_layer_of(i);
+    return b ? &b->inflow_normal : nullptr;
+  }
+
+  template <int dim>
+  const PressureBoundary<dim> *
+  Solver<dim>::open_layer_of(const std::size_t i) const
+  {
     // The inflow layer a particle belongs to: inside its box, or beyond the
     // inner face by less than a layer (it is about to enter).
     for (const auto &b : prm.pressure_boundaries)
@@ -198,10 +206,27 @@ namespace seepfail::sph
             inside = inside && ps.x[i][d] >= lo && ps.x[i][d] <= hi;
           }
         if (inside)
-          return &b.inflow_normal;
+          return &b;
       }
     return nullptr;
   }
+
+  template <int dim>
+  void
+  Solver<dim>::remove_particles(const std::vector<char> &keep)
+  {
+    const std::size_t n = ps.size();
+    ps.for_each_array([&](auto &array) {
+      if (array.size() != n)
+        return; // an unused (empty) soil array
+      std::size_t w = 0;
+      for (std::size_t r = 0; r < n; ++r)
+        if (keep[r])
+          array[w++] = array[r];
+      array.resize(w);
+    });
+  }
+
 
   template <int dim>
   void
@@ -209,6 +234,47 @@ namespace seepfail::sph
   {
     // Serial: crossings are rare and the order of new particles must not
     // depend on threads.
+    // Outlets: a layer particle carried past the layer's far side leaves.
+    bool any_outlet = false;
+    for (const auto &b : prm.pressure_boundaries)
+      any_outlet = any_outlet || b.outflow;
+    if (any_outlet)
+      {
+        std::vector<char> keep(ps.size(), 1);
+        bool              gone = false;
+        for (std::size_t i = 0; i < ps.size(); ++i)
+          {
+            if (ps.kind[i] != ParticleKind::pressure)
+              continue;
+            for (const auto &b : prm.pressure_boundaries)
+              {
+                if (!b.outflow)
+                  continue;
+                int axis = -1;
+                for (int d = 0; d < dim; ++d)
+                  if (b.inflow_normal[d] != 0)
+                    axis = d;
+                bool lateral = true;
+                for (int d = 0; d < dim; ++d)
+                  if (d != axis)
+                    lateral = lateral && ps.x[i][d] >= b.lower[d] &&
+                              ps.x[i][d] <= b.upper[d];
+                const double sgn  = b.inflow_normal[axis];
+                const double face = sgn > 0 ? b.upper[axis] : b.lower[axis];
+                const double far  = sgn > 0 ? b.lower[axis] : b.upper[axis];
+                if (lateral && sgn * (ps.x[i][axis] - far) < 0 &&
+                    sgn * (ps.x[i][axis] - face) >
+                      -3 * (b.upper[axis] - b.lower[axis]))
+                  {
+                    keep[i] = 0;
+                    gone    = true;
+                    break;
+                  }
+              }
+          }
+        if (gone)
+          remove_particles(keep);
+      }
     const std::size_t n = ps.size();
     for (std::size_t i = 0; i < n; ++i)
       {
@@ -579,9 +645,11 @@ namespace seepfail::sph
         if (!is_wall)
           {
             // Inflow layer: the normal part of the Shepard-averaged fluid
-            // velocity, never outwards.
-            const double vn = sw > 0 ? std::max(0.0, svw.dot(*n_in) / sw) : 0.0;
-            ps.v[i]         = vn * *n_in;
+            // velocity, outwards only for an outlet.
+            const double vn_raw = sw > 0 ? svw.dot(*n_in) / sw : 0.0;
+            const double vn =
+              open_layer_of(i)->outflow ? vn_raw : std::max(0.0, vn_raw);
+            ps.v[i] = vn * *n_in;
             continue;
           }
         double p = pb;

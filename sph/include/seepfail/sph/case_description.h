@@ -58,6 +58,9 @@ namespace seepfail::sph
     /** @brief Whether fluid may enter through the layer (false: a closed
      *         layer of fixed particles that only imposes the pressure). */
     bool inflow = true;
+    /** @brief Whether fluid may also leave through the layer (see
+     *  PressureBoundary::outflow). */
+    bool outflow = false;
     /** @brief Pore fraction of the layer [-]: the porosity of the soil it
      *  feeds (1: free fluid). */
     double porosity = 1.0;

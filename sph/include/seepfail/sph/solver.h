@@ -75,6 +75,13 @@ namespace seepfail::sph
      *  one that crosses the face becomes a fluid particle and a new layer
      *  particle appears one layer thickness behind it. */
     Vec<dim> inflow_normal = Vec<dim>::Zero();
+    /** Whether the layer also lets fluid out (an outlet buffer): its
+     *  particles then move with the normal part of the neighbouring fluid
+     *  velocity in both directions, a fluid particle that crosses the face
+     *  outwards joins the layer, and a layer particle that has passed the
+     *  layer's far side is removed.  (false: fluid pushed into the layer
+     *  joins it and stays, so that a steady outflow packs the layer.) */
+    bool outflow = false;
 
     /** @brief Pressure at the reference level at time @p t [Pa]. */
     double
@@ -155,7 +162,12 @@ namespace seepfail::sph
      *  against the wall up to its own strength (a fully rough wall, wall
      *  friction angle = phi).  false: friction-free mirror walls.  The
      *  layers of pressure boundaries stay friction-free. */
-    bool   rough_soil_walls          = false;
+    bool rough_soil_walls = false;
+    /** Whether the layers of pressure boundaries that feed a soil (pore
+     *  fraction below 1) are rough for the soil: the cut faces of a staged
+     *  hand-off region, beyond which the ground continues and carries
+     *  shear (a friction-free cut lets the soil slide along it). */
+    bool   rough_soil_layers         = false;
     double xsph_epsilon              = 0.0;   ///< XSPH epsilon [-], 0 = off
     bool   variable_smoothing_length = false; ///< P3 eq. 2.9.1
     bool   laminar_viscosity         = true;  ///< Morris term on/off
@@ -384,12 +396,21 @@ namespace seepfail::sph
     rainfall(double step_dt);
     const Vec<dim> *
     inflow_normal_of(std::size_t i) const;
+    /** The open layer (inflow normal set) particle @p i belongs to. */
+    const PressureBoundary<dim> *
+    open_layer_of(std::size_t i) const;
+    /** Remove the particles with @p keep[i] == 0 from every array. */
+    void
+    remove_particles(const std::vector<char> &keep);
     /** Whether particle @p j is a wall that is rough for the soil
-     *  (SolverParameters::rough_soil_walls; pressure layers never are). */
+     *  (SolverParameters::rough_soil_walls; soil-feeding pressure layers
+     *  with SolverParameters::rough_soil_layers). */
     bool
     rough_wall(const std::size_t j) const
     {
-      return prm.rough_soil_walls && ps.kind[j] == ParticleKind::wall;
+      return (prm.rough_soil_walls && ps.kind[j] == ParticleKind::wall) ||
+             (prm.rough_soil_layers && ps.kind[j] == ParticleKind::pressure &&
+              ps.porosity[j] < 1.0);
     }
     [[noreturn]] void
     fail(const std::string &what, std::size_t particle) const;
