@@ -71,6 +71,7 @@ namespace seepfail::coupling
     declare_sph_parameters(prm);
     fem::declare_air_bubble_parameters(prm);
     fem::HoldingTestParameters::declare_parameters(prm);
+    StagedParameters::declare_parameters(prm);
   }
 
   std::string
@@ -346,10 +347,11 @@ namespace seepfail::coupling
               sph_description = parse_sph_parameters(prm, directory);
               break;
             case AnalysisKind::staged:
-              throw std::runtime_error(
-                "entry 'Analysis': 'staged' (the FEM -> SPH hand-off) is "
-                "not available in this version; allowed now: fem, sph, "
-                "holding test");
+              fem_parameters.parse_parameters(prm, directory);
+              fem_parameters.validate();
+              sph_description = parse_sph_parameters(prm, directory, true);
+              staged_parameters.parse_parameters(prm);
+              break;
             case AnalysisKind::holding:
               air_bubble_parameters = fem::parse_air_bubble_parameters(prm);
               holding_test_parameters.parse_parameters(prm);
@@ -389,9 +391,8 @@ namespace seepfail::coupling
           fem::run_holding_test_case(c.holding_test(), c.air_bubbles(), run);
           break;
         case AnalysisKind::staged:
-          throw std::runtime_error(
-            "Analysis = staged: the FEM -> SPH hand-off is not implemented "
-            "in this version; run 'fem' or 'sph'");
+          run_staged_analysis(c.fem(), c.sph(), c.staged(), run, communicator);
+          break;
       }
   }
 } // namespace seepfail::coupling

@@ -513,7 +513,8 @@ namespace seepfail::coupling
 
   sph::CaseDescription
   parse_sph_parameters(dealii::ParameterHandler    &prm,
-                       const std::filesystem::path &case_directory)
+                       const std::filesystem::path &case_directory,
+                       const bool                   with_soil)
   {
     sph::CaseDescription d;
     prm.enter_subsection("SPH");
@@ -568,7 +569,8 @@ namespace seepfail::coupling
       }
     // The soil layer (P3 2.5) is added only where a fill names it: its
     // presence switches the solver to the superposed soil-fluid layers.
-    if (std::any_of(d.fills.begin(), d.fills.end(), [](const auto &f) {
+    if (with_soil ||
+        std::any_of(d.fills.begin(), d.fills.end(), [](const auto &f) {
           return f.phase == "soil";
         }))
       d.phases.push_back(soil);
@@ -707,18 +709,20 @@ namespace seepfail::coupling
     prm.enter_subsection("Failure monitor");
     auto &m   = d.failure_monitor;
     m.enabled = prm.get_bool("Enable");
+    // The criterion's sizes also serve the staged analysis, which places
+    // the prism and the probes itself.
+    m.tip_radius       = prm.get_double("Tip radius");
+    m.uplift_threshold = prm.get_double("Uplift threshold");
+    m.stop_after       = prm.get_double("Stop after failure");
     if (m.enabled)
       {
         m.prism = box("Failure monitor/Prism", prm.get("Prism"), d.dim);
         m.tip   = point("Failure monitor/Pile tip", prm.get("Pile tip"), d.dim);
-        m.tip_radius       = prm.get_double("Tip radius");
-        m.uplift_threshold = prm.get_double("Uplift threshold");
         m.head_boundary =
           static_cast<unsigned>(prm.get_integer("Head boundary"));
         m.tailwater_probe = box("Failure monitor/Tailwater probe",
                                 prm.get("Tailwater probe"),
                                 d.dim);
-        m.stop_after      = prm.get_double("Stop after failure");
         if (!trim(prm.get("Upstream probe")).empty())
           {
             m.upstream_probe     = box("Failure monitor/Upstream probe",

@@ -71,12 +71,17 @@ TEST(CaseFile, MissingFileIsReported)
   EXPECT_NE(m.find("cannot open"), std::string::npos) << m;
 }
 
-TEST(CaseFile, StagedAnalysisIsRefusedAtCheckTime)
+TEST(CaseFile, StagedAnalysisNeedsItsFemMesh)
 {
-  const auto        file = write_case("staged.prm", "set Analysis = staged\n");
+  // A staged case reads the FEM subsection first: without a mesh file the
+  // error names the entry.
+  const auto        file = write_case("staged.prm",
+                               "set Analysis = staged\n"
+                                      "subsection FEM\n  subsection Mesh\n"
+                                      "    set Source = gmsh\n"
+                                      "    set File = no_such_mesh.msh\n  end\nend\n");
   const std::string m    = error_of(file);
-  EXPECT_NE(m.find("staged"), std::string::npos) << m;
-  EXPECT_NE(m.find("allowed now"), std::string::npos) << m;
+  EXPECT_NE(m.find("no_such_mesh.msh"), std::string::npos) << m;
 }
 
 TEST(CaseFile, JsonInputGivesTheSameValues)

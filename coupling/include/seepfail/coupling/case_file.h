@@ -8,6 +8,7 @@
 #define SEEPFAIL_COUPLING_CASE_FILE_H
 
 #include <seepfail/common/run_directory.h>
+#include <seepfail/coupling/staged_analysis.h>
 #include <seepfail/fem/air_bubble_parameters.h>
 #include <seepfail/fem/seepage_analysis.h>
 #include <seepfail/sph/case_description.h>
@@ -163,6 +164,13 @@ namespace seepfail::coupling
       return holding_test_parameters;
     }
 
+    /** @brief Staged-analysis parameters (hand-off criterion, region). */
+    const StagedParameters &
+    staged() const
+    {
+      return staged_parameters;
+    }
+
     /** @brief Every entry's value, for summary.json. */
     const nlohmann::json &
     parameters_as_json() const
@@ -178,6 +186,7 @@ namespace seepfail::coupling
     fem::AirBubbleParameters   air_bubble_parameters;
     fem::BubbleFieldSettings   bubble_field_settings;
     fem::HoldingTestParameters holding_test_parameters;
+    StagedParameters           staged_parameters;
     nlohmann::json             parameter_values;
   };
 

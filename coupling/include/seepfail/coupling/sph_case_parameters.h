@@ -53,10 +53,13 @@ namespace seepfail::coupling
   /**
    * @brief Read the SPH entries into a description; throws
    *        std::runtime_error naming the entry on inconsistent input.
+   * @param with_soil add the soil phase even if no fill names it (the
+   *        staged analysis seeds the soil itself)
    */
   sph::CaseDescription
   parse_sph_parameters(dealii::ParameterHandler    &prm,
-                       const std::filesystem::path &case_directory);
+                       const std::filesystem::path &case_directory,
+                       bool                         with_soil = false);
 } // namespace seepfail::coupling
 
 #endif

@@ -1,0 +1,175 @@
+/**
+ * @file staged_analysis.h
+ * @brief The staged seepage-to-failure analysis (DESIGN §1, §2, §5): the
+ *        FEM marches the seepage over hours; when the hand-off criterion
+ *        holds, the failing region is seeded with SPH particles from the FEM
+ *        state, the SPH computes the failure with the FEM heads on the
+ *        region's pressure boundary, and the result is mapped back to the
+ *        mesh, where the FEM goes on with the changed ground.
+ *
+ * Version 1 (this file): two-dimensional, one MPI process (the SPH is
+ * OpenMP), a rectangular region under a flat ground surface, one soil per
+ * region, one-way heads (the FEM state at the hand-off, held during the
+ * SPH run), porosity mapped back to the conductivity (Kozeny-Carman); the
+ * mesh itself is not moved.
+ */
+#ifndef SEEPFAIL_COUPLING_STAGED_ANALYSIS_H
+#define SEEPFAIL_COUPLING_STAGED_ANALYSIS_H
+
+#include <seepfail/common/run_directory.h>
+#include <seepfail/fem/richards_problem.h>
+#include <seepfail/fem/seepage_analysis.h>
+#include <seepfail/sph/case_description.h>
+#include <seepfail/sph/solver.h>
+
+#include <deal.II/base/mpi.h>
+#include <deal.II/base/parameter_handler.h>
+
+#include <string>
+#include <vector>
+
+namespace seepfail::coupling
+{
+  /** @brief `subsection Staged` of a case file. */
+  struct StagedParameters
+  {
+    /** @brief Declare the entries (at the top level). */
+    static void
+    declare_parameters(dealii::ParameterHandler &prm);
+    /** @brief Read them; @throws std::runtime_error naming the entry. */
+    void
+    parse_parameters(dealii::ParameterHandler &prm);
+
+    /** prism: Terzaghi's prism FS (FEM Postprocessing/Terzaghi prism) at or
+     *  below the threshold; local: the local FS = i_cr / i_up below the
+     *  threshold over a connected area of at least `Minimum area`; time:
+     *  at `Hand-off time`. */
+    std::string criterion    = "prism";
+    double      threshold    = 1.0; ///< FS threshold [-]
+    double      min_area     = 0.0; ///< [m^2] (local)
+    double      time         = 0.0; ///< [s] (time)
+    double      buffer       = 0.1; ///< dilation of the region [m]
+    double      hold_time    = 0.8; ///< SPH time per hand-off [s]
+    unsigned    max_handoffs = 10;
+    /** A further hand-off only once the head difference has grown by this
+     *  since the last one whose ground stood [m]. */
+    double head_increment = 0.005;
+    /** Region override (empty: from the criterion), x0,z0 ; x1,z1 [m]. */
+    std::vector<double> region;
+    /** SPH walls inside the region that the mesh has as slits (a sheet
+     *  pile), in the SPH's `Wall boxes` syntax. */
+    std::vector<sph::Box> wall_boxes;
+    /** Length of one segment of the pressure boundary along a cut face,
+     *  in particle spacings [-]. */
+    unsigned segment_spacings = 3;
+    /** Pore pressure the SPH starts from: "hydrostatic" below each
+     *  column's free-water level (the FEM heads then enter through the cut
+     *  faces), or "fem" (rho_w g psi of the FEM at each particle). */
+    std::string initial_pore_pressure = "hydrostatic";
+    /** With the hydrostatic start: time over which the cut faces' heads go
+     *  from hydrostatic to the FEM's [s]. */
+    double ramp_time = 0.2;
+    /** "inflow only": a face of the region across which the FEM seepage
+     *  leaves is moved out to the mesh boundary; "any": every face may cut
+     *  the ground. */
+    std::string cut_faces = "inflow only";
+    /** The experiment's critical head difference for the report [m] (0:
+     *  none). */
+    double measured_critical_head = 0;
+    /** Stop the FEM when the SPH reports the ground failed. */
+    bool stop_at_failure = true;
+  };
+
+  /** @brief A rectangle [m] (2D) and why it was chosen. */
+  struct HandOffRegion
+  {
+    double      x0 = 0, z0 = 0, x1 = 0, z1 = 0; ///< corners [m]
+    double      min_local_fs = 0; ///< smallest local FS inside [-]
+    double      low_fs_area  = 0; ///< area with FS < threshold [m^2]
+    std::string reason;           ///< what triggered it
+  };
+
+  /** @brief The masses of the hand-off, mesh side and particle side [kg/m]. */
+  struct HandOffMass
+  {
+    double soil_mesh = 0, soil_particles = 0;
+    double pore_water_mesh = 0, pore_water_particles = 0;
+    double free_water_mesh = 0, free_water_particles = 0;
+    /** Volume of the SPH walls inside the mesh region (the pile, which the
+     *  mesh has as a slit of no thickness) [m^2]; left out of the mesh
+     *  side. */
+    double wall_volume = 0;
+    /** Relative differences (particles / mesh - 1) [-]. */
+    double
+    soil_error() const
+    {
+      return soil_particles / soil_mesh - 1.0;
+    }
+    double
+    water_error() const
+    {
+      return (pore_water_particles + free_water_particles) /
+               (pore_water_mesh + free_water_mesh) -
+             1.0;
+    }
+  };
+
+  /** @brief A region seeded from the FEM state, ready for sph::Solver. */
+  struct HandOffState
+  {
+    sph::SolverParameters<2>          prm;
+    std::vector<sph::PhaseProperties> phases;
+    sph::ParticleSet<2>               particles;
+    sph::FailureMonitorDescription    monitor;
+    sph::CaseDescription              description; ///< what was built
+    HandOffMass                       mass;
+    double   upstream_level      = 0; ///< free-water level upstream [m]
+    double   tailwater_level     = 0; ///< free-water level downstream [m]
+    unsigned n_pressure_segments = 0;
+  };
+
+  /**
+   * @brief The region the criterion of @p staged picks now, or none.
+   * @return true when the criterion holds (region filled in).
+   */
+  bool
+  find_hand_off_region(const fem::RichardsProblem<2> &problem,
+                       const fem::SeepageParameters  &fem,
+                       const StagedParameters        &staged,
+                       double                         prism_fs,
+                       HandOffRegion                 &region);
+
+  /**
+   * @brief Seed @p region with SPH particles from the FEM state of
+   *        @p problem (soil with the FEM porosity and the effective stress
+   *        of the FEM pore pressure, pore water at rho_w g psi, free water
+   *        up to the FEM head on the ground, the FEM heads on the pressure
+   *        boundary of each cut face, walls where the region meets the
+   *        mesh boundary and @p staged's wall boxes).
+   * @param sph the case file's SPH entries (phases, numerics, dp)
+   * @throws std::runtime_error if the region cannot be seeded
+   */
+  HandOffState
+  seed_hand_off(const fem::RichardsProblem<2> &problem,
+                const fem::SeepageParameters  &fem,
+                const sph::CaseDescription    &sph,
+                const StagedParameters        &staged,
+                const HandOffRegion           &region);
+
+  /**
+   * @brief Kozeny-Carman ratio k(e)/k(e0) = [e^3/(1+e)] / [e0^3/(1+e0)]
+   *        (Carrier 2003, Geotechnique 53(11); Chapuis & Aubertin 2003).
+   */
+  double
+  kozeny_carman_ratio(double e, double e0);
+
+  /** @brief Run the staged analysis (2D, one MPI process). */
+  void
+  run_staged_analysis(const fem::SeepageParameters &fem,
+                      const sph::CaseDescription   &sph,
+                      const StagedParameters       &staged,
+                      RunDirectory                 &run,
+                      MPI_Comm                      communicator);
+} // namespace seepfail::coupling
+
+#endif

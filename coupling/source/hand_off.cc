@@ -1,0 +1,754 @@
+// The FEM -> SPH hand-off of the staged analysis (staged_analysis.h): which
+// region fails, and the particles seeded in it from the FEM state.
+#include <seepfail/coupling/particle_mesh_transfer.h>
+#include <seepfail/coupling/staged_analysis.h>
+#include <seepfail/sph/geometry.h>
+
+#include <deal.II/base/quadrature_lib.h>
+#include <deal.II/fe/fe_values.h>
+#include <deal.II/grid/grid_tools.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <map>
+#include <sstream>
+#include <stdexcept>
+
+namespace seepfail::coupling
+{
+  namespace
+  {
+    constexpr double g_earth = 9.81; // the FEM's heads and the SPH's gravity
+
+    std::string
+    box_text(const double x0, const double z0, const double x1, const double z1)
+    {
+      std::ostringstream s;
+      s << "[" << x0 << ", " << x1 << "] x [" << z0 << ", " << z1 << "] m";
+      return s.str();
+    }
+
+    bool
+    in_box2(const sph::Box &b, const double x, const double z)
+    {
+      return x >= b.lower[0] && x <= b.upper[0] && z >= b.lower[1] &&
+             z <= b.upper[1];
+    }
+
+    /** Local FS = i_cr / i_up at each active cell's centre (infinity where
+     *  the flow is not upward); the seed's and Terzaghi's criterion of a
+     *  boiling ground, i_cr = (G_s - 1)/(1 + e). */
+    std::vector<double>
+    local_safety_factors(const fem::RichardsProblem<2> &problem)
+    {
+      const auto                       &dh = problem.get_dof_handler();
+      const dealii::QGauss<2>           q(1);
+      dealii::FEValues<2>               fv(problem.get_mapping(),
+                             dh.get_fe(),
+                             q,
+                             dealii::update_gradients);
+      std::vector<dealii::Tensor<1, 2>> grad(1);
+      std::vector<double> fs(dh.get_triangulation().n_active_cells(),
+                             std::numeric_limits<double>::infinity());
+      for (const auto &cell : dh.active_cell_iterators())
+        if (cell->is_locally_owned())
+          {
+            fv.reinit(cell);
+            fv.get_function_gradients(problem.solution(), grad);
+            const double i_up = -(grad[0][1] + 1.0); // -dh/dz, h = psi + z
+            if (i_up > 1e-12)
+              fs[cell->active_cell_index()] =
+                problem.soil(cell->material_id()).critical_gradient() / i_up;
+          }
+      return fs;
+    }
+
+    struct Bounds
+    {
+      double x0, z0, x1, z1;
+    };
+
+    Bounds
+    mesh_bounds(const fem::RichardsProblem<2> &problem)
+    {
+      const auto bb = dealii::GridTools::compute_bounding_box(
+        problem.get_dof_handler().get_triangulation());
+      return {bb.get_boundary_points().first[0],
+              bb.get_boundary_points().first[1],
+              bb.get_boundary_points().second[0],
+              bb.get_boundary_points().second[1]};
+    }
+
+    /** psi [m] and grad h at @p x, z; throws naming @p what if outside. */
+    void
+    fem_state(const fem::RichardsProblem<2> &problem,
+              const double                   x,
+              const double                   z,
+              double                        &psi,
+              dealii::Tensor<1, 2>          &grad_h,
+              const char                    *what)
+    {
+      if (!problem.evaluate(dealii::Point<2>(x, z), psi, grad_h))
+        {
+          std::ostringstream s;
+          s << "staged hand-off: the " << what << " point (" << x << ", " << z
+            << ") m lies outside the mesh";
+          throw std::runtime_error(s.str());
+        }
+    }
+  } // namespace
+
+  double
+  kozeny_carman_ratio(const double e, const double e0)
+  {
+    return (e * e * e / (1.0 + e)) / (e0 * e0 * e0 / (1.0 + e0));
+  }
+
+  bool
+  find_hand_off_region(const fem::RichardsProblem<2> &problem,
+                       const fem::SeepageParameters  &fem,
+                       const StagedParameters        &staged,
+                       const double                   prism_fs,
+                       HandOffRegion                 &region)
+  {
+    const auto &dh = problem.get_dof_handler();
+    const auto  fs = local_safety_factors(problem);
+
+    // Cells below the threshold, grouped into connected areas (cells that
+    // share a vertex).
+    const unsigned int n_cells = dh.get_triangulation().n_active_cells();
+    std::vector<int>   component(n_cells, -1);
+    std::map<unsigned int, std::vector<unsigned int>> cells_of_vertex;
+    std::vector<typename dealii::DoFHandler<2>::active_cell_iterator> cells(
+      n_cells);
+    for (const auto &cell : dh.active_cell_iterators())
+      {
+        cells[cell->active_cell_index()] = cell;
+        if (fs[cell->active_cell_index()] < staged.threshold)
+          for (const unsigned v : cell->vertex_indices())
+            cells_of_vertex[cell->vertex_index(v)].push_back(
+              cell->active_cell_index());
+      }
+    struct Area
+    {
+      double area = 0, min_fs = std::numeric_limits<double>::infinity();
+      double x0 = 1e300, z0 = 1e300, x1 = -1e300, z1 = -1e300;
+    };
+    std::vector<Area> areas;
+    for (unsigned int c = 0; c < n_cells; ++c)
+      {
+        if (!(fs[c] < staged.threshold) || component[c] >= 0)
+          continue;
+        const int                 id = static_cast<int>(areas.size());
+        Area                      a;
+        std::vector<unsigned int> stack{c};
+        component[c] = id;
+        while (!stack.empty())
+          {
+            const unsigned int k = stack.back();
+            stack.pop_back();
+            const auto &cell = cells[k];
+            a.area += cell->measure();
+            a.min_fs = std::min(a.min_fs, fs[k]);
+            for (const unsigned v : cell->vertex_indices())
+              {
+                const auto &p = cell->vertex(v);
+                a.x0          = std::min(a.x0, p[0]);
+                a.x1          = std::max(a.x1, p[0]);
+                a.z0          = std::min(a.z0, p[1]);
+                a.z1          = std::max(a.z1, p[1]);
+                for (const unsigned int j :
+                     cells_of_vertex[cell->vertex_index(v)])
+                  if (component[j] < 0)
+                    {
+                      component[j] = id;
+                      stack.push_back(j);
+                    }
+              }
+          }
+        areas.push_back(a);
+      }
+    const Area *largest = nullptr;
+    for (const auto &a : areas)
+      if (!largest || a.area > largest->area)
+        largest = &a;
+
+    const auto        &post = fem.post;
+    bool               met  = false;
+    std::ostringstream why;
+    why.precision(4);
+    Bounds r{0, 0, 0, 0};
+    if (staged.criterion == "prism")
+      {
+        if (!post.prism)
+          throw std::runtime_error(
+            "Staged/Criterion = prism needs FEM/Postprocessing/Terzaghi "
+            "prism/Enable = true");
+        met = prism_fs <= staged.threshold;
+        why << "Terzaghi prism FS " << prism_fs << " <= " << staged.threshold;
+        const double D = post.penetration, w = post.prism_side * 0.5 * D;
+        r = {post.pile_x + std::min(0.0, w),
+             post.ground_level - D,
+             post.pile_x + std::max(0.0, w),
+             post.ground_level};
+      }
+    else if (staged.criterion == "local")
+      {
+        met = largest && largest->area >= staged.min_area && largest->area > 0;
+        if (largest)
+          {
+            why << "local FS < " << staged.threshold << " over "
+                << largest->area << " m^2 (min FS " << largest->min_fs << ")";
+            r = {largest->x0, largest->z0, largest->x1, largest->z1};
+          }
+      }
+    else
+      {
+        met = problem.time() >= staged.time - 1e-9;
+        why << "scheduled at t = " << staged.time << " s";
+      }
+    if (!met)
+      return false;
+    if (!staged.region.empty())
+      r = {staged.region[0],
+           staged.region[1],
+           staged.region[2],
+           staged.region[3]};
+    else if (staged.criterion == "time")
+      throw std::runtime_error(
+        "Staged/Criterion = time needs Staged/Region (x0,z0 ; x1,z1)");
+    else
+      {
+        // Dilated by the buffer and extended up to the ground surface.
+        r.x0 -= staged.buffer;
+        r.x1 += staged.buffer;
+        r.z0 -= staged.buffer;
+      }
+    const Bounds m = mesh_bounds(problem);
+    region.x0      = std::max(r.x0, m.x0);
+    region.x1      = std::min(r.x1, m.x1);
+    region.z0      = std::max(r.z0, m.z0);
+    region.z1      = m.z1;
+    region.reason  = why.str();
+    // Cut faces only where the seepage enters: a face across which the FEM
+    // flux leaves anywhere (Darcy q.n > 0 outwards, sampled every 5 mm) is
+    // moved out to the mesh boundary.  (The SPH's outlet layers let the
+    // ground fail early: the loose sheet pile with all three faces cut
+    // failed at 130 mm within 0.22 s, where the region reaching the floor
+    // and the downstream wall stood; apps/cases/staged_sheet_pile_loose.prm.)
+    if (staged.cut_faces == "inflow only")
+      {
+        const auto leaves = [&](const double                xa,
+                                const double                za,
+                                const double                xb,
+                                const double                zb,
+                                const dealii::Tensor<1, 2> &outward) {
+          const double L = std::hypot(xb - xa, zb - za);
+          const int    k = std::max(2, int(std::ceil(L / 0.005)));
+          for (int q = 0; q < k; ++q)
+            {
+              const double         s_ = (q + 0.5) / k;
+              double               psi;
+              dealii::Tensor<1, 2> gh;
+              const double         x = xa + s_ * (xb - xa) - 1e-7 * outward[0];
+              const double         z = za + s_ * (zb - za) - 1e-7 * outward[1];
+              // the sheet pile (a slit) and anything outside: no flux
+              if (!problem.evaluate(dealii::Point<2>(x, z), psi, gh))
+                continue;
+              if (-(gh * outward) > 1e-3) // i.n < 0: water flows out
+                return true;
+            }
+          return false;
+        };
+        const double tol = 1e-9 * (1 + std::abs(m.x1) + std::abs(m.z1));
+        if (region.x0 > m.x0 + tol && leaves(region.x0,
+                                             region.z0,
+                                             region.x0,
+                                             region.z1,
+                                             dealii::Tensor<1, 2>({-1.0, 0.0})))
+          region.x0 = m.x0;
+        if (region.x1 < m.x1 - tol && leaves(region.x1,
+                                             region.z0,
+                                             region.x1,
+                                             region.z1,
+                                             dealii::Tensor<1, 2>({1.0, 0.0})))
+          region.x1 = m.x1;
+        if (region.z0 > m.z0 + tol && leaves(region.x0,
+                                             region.z0,
+                                             region.x1,
+                                             region.z0,
+                                             dealii::Tensor<1, 2>({0.0, -1.0})))
+          region.z0 = m.z0;
+      }
+    // What the region holds, for the report.
+    region.low_fs_area  = 0;
+    region.min_local_fs = std::numeric_limits<double>::infinity();
+    for (const auto &cell : dh.active_cell_iterators())
+      {
+        const auto c = cell->center();
+        if (c[0] < region.x0 || c[0] > region.x1 || c[1] < region.z0 ||
+            c[1] > region.z1)
+          continue;
+        const double f      = fs[cell->active_cell_index()];
+        region.min_local_fs = std::min(region.min_local_fs, f);
+        if (f < staged.threshold)
+          region.low_fs_area += cell->measure();
+      }
+    return true;
+  }
+
+  HandOffState
+  seed_hand_off(const fem::RichardsProblem<2> &problem,
+                const fem::SeepageParameters  &fem,
+                const sph::CaseDescription    &sph_case,
+                const StagedParameters        &staged,
+                const HandOffRegion           &region)
+  {
+    if (sph_case.dim != 2)
+      throw std::runtime_error("staged hand-off: the SPH must be 2D");
+    HandOffState s;
+    auto        &c  = s.description;
+    c               = sph_case;
+    const double dp = c.dp;
+    const Bounds m  = mesh_bounds(problem);
+    const double zg = m.z1; // the ground surface (flat inside the region)
+
+    // Region on the SPH lattice: x from the sheet pile (or the region's
+    // left edge), z from the ground down, so that the pile's wall box and
+    // the ground fall on lattice lines and the particles fill the region
+    // exactly (mass).
+    const double xref = fem.post.prism ? fem.post.pile_x : region.x0;
+    double       x0   = xref + std::floor((region.x0 - xref) / dp + 1e-9) * dp;
+    double       x1   = xref + std::ceil((region.x1 - xref) / dp - 1e-9) * dp;
+    const double z0 =
+      std::max(zg - std::ceil((zg - region.z0) / dp - 1e-9) * dp, m.z0);
+    x0            = std::max(x0, m.x0);
+    x1            = std::min(x1, m.x1);
+    const long nx = std::lround((x1 - x0) / dp),
+               nz = std::lround((zg - z0) / dp);
+    if (nx < 4 || nz < 4)
+      throw std::runtime_error("staged hand-off: the region " +
+                               box_text(x0, z0, x1, zg) +
+                               " is smaller than 4 particle spacings");
+    const double tol        = 1e-9 * (1 + std::abs(m.x1) + std::abs(m.z1));
+    const bool   wall_left  = x0 <= m.x0 + tol;
+    const bool   wall_right = x1 >= m.x1 - tol;
+    const bool   wall_floor = z0 <= m.z0 + tol;
+
+    // One soil per region (v1).
+    const auto                &dh      = problem.get_dof_handler();
+    dealii::types::material_id soil_id = dealii::numbers::invalid_material_id;
+    for (const auto &cell : dh.active_cell_iterators())
+      {
+        const auto p = cell->center();
+        if (p[0] < x0 || p[0] > x1 || p[1] < z0 || p[1] > zg)
+          continue;
+        if (soil_id == dealii::numbers::invalid_material_id)
+          soil_id = cell->material_id();
+        else if (cell->material_id() != soil_id)
+          throw std::runtime_error(
+            "staged hand-off: the region " + box_text(x0, z0, x1, zg) +
+            " holds two soils ('" + problem.soil(soil_id).name + "', '" +
+            problem.soil(cell->material_id()).name +
+            "'); this version hands off regions of one soil");
+      }
+    if (soil_id == dealii::numbers::invalid_material_id)
+      throw std::runtime_error("staged hand-off: no mesh cell in the region " +
+                               box_text(x0, z0, x1, zg));
+    const fem::Soil &soil = problem.soil(soil_id);
+
+    int water = -1, soil_phase = -1;
+    for (std::size_t k = 0; k < c.phases.size(); ++k)
+      {
+        if (c.phases[k].model == sph::PhaseModel::tait_water && water < 0)
+          water = static_cast<int>(k);
+        if (c.phases[k].is_soil() && soil_phase < 0)
+          soil_phase = static_cast<int>(k);
+      }
+    if (water < 0 || soil_phase < 0)
+      throw std::runtime_error(
+        "staged hand-off: the SPH subsection needs a water and a soil phase");
+    auto &wph = c.phases[water];
+    auto &sph = c.phases[soil_phase];
+    // The FEM's porosity and grain density (the mesh -> particles map).
+    sph.porosity    = soil.porosity;
+    sph.rho0        = soil.specific_gravity * wph.rho0;
+    const double n  = soil.porosity;
+    const double rw = wph.rho0;
+    const double pb = c.numerics.background_pressure;
+
+    // Ground and free water per lattice column (x_c = x0 + (i + 1/2) dp).
+    std::vector<double> level(nx, zg);
+    std::vector<long>   rows(nx, 0);
+    std::vector<char>   in_wall(nx, 0);
+    for (long i = 0; i < nx; ++i)
+      {
+        const double xc = x0 + (i + 0.5) * dp;
+        for (const auto &w : staged.wall_boxes)
+          if (in_box2(w, xc, zg - 0.5 * dp))
+            in_wall[i] = 1;
+        if (in_wall[i])
+          continue;
+        double               psi, psi_above;
+        dealii::Tensor<1, 2> gh;
+        if (!problem.evaluate(dealii::Point<2>(xc, zg - 0.5 * dp), psi, gh) ||
+            problem.evaluate(dealii::Point<2>(xc, zg + 0.5 * dp),
+                             psi_above,
+                             gh))
+          throw std::runtime_error(
+            "staged hand-off: the ground surface in the region " +
+            box_text(x0, z0, x1, zg) +
+            " is not flat at z = " + std::to_string(zg) +
+            " m (this version needs a flat ground in the region)");
+        const double h = psi + zg - 0.5 * dp; // total head at the surface
+        if (h > zg + 0.25 * dp)
+          {
+            level[i] = h;
+            rows[i]  = std::lround((h - zg) / dp);
+          }
+      }
+    // Under a wall (the pile) the column carries the free water of its
+    // nearest neighbours on both sides (for the total vertical stress).
+    std::vector<double> water_depth(nx, 0.0);
+    for (long i = 0; i < nx; ++i)
+      {
+        if (!in_wall[i])
+          {
+            water_depth[i] = rows[i] * dp;
+            continue;
+          }
+        // the lower of the two neighbours' levels (the tailwater under a
+        // sheet pile, as the full-domain case starts)
+        double lowest = std::numeric_limits<double>::infinity();
+        for (long j = i - 1; j >= 0; --j)
+          if (!in_wall[j])
+            {
+              lowest = std::min(lowest, zg + rows[j] * dp);
+              break;
+            }
+        for (long j = i + 1; j < nx; ++j)
+          if (!in_wall[j])
+            {
+              lowest = std::min(lowest, zg + rows[j] * dp);
+              break;
+            }
+        water_depth[i] = std::isfinite(lowest) ? lowest - zg : 0.0;
+      }
+    double max_level = zg;
+    for (long i = 0; i < nx; ++i)
+      if (!in_wall[i])
+        max_level = std::max(max_level, zg + rows[i] * dp);
+
+    // Levels either side of the walls: the upstream and tailwater levels.
+    const double xp     = fem.post.pile_x;
+    const double side   = fem.post.prism_side; // +1: downstream towards +x
+    double       up_sum = 0, tw_sum = 0;
+    int          up_n = 0, tw_n = 0;
+    for (long i = 0; i < nx; ++i)
+      if (!in_wall[i])
+        {
+          const double xc = x0 + (i + 0.5) * dp;
+          if ((xc - xp) * side > 0)
+            tw_sum += zg + rows[i] * dp, ++tw_n;
+          else
+            up_sum += zg + rows[i] * dp, ++up_n;
+        }
+    s.upstream_level  = up_n ? up_sum / up_n : zg;
+    s.tailwater_level = tw_n ? tw_sum / tw_n : zg;
+
+    // The SPH case: domain, fills, walls, pressure boundaries.
+    const double t    = c.wall_layers * dp + 1e-9;
+    const double ztop = max_level + std::max(0.05, 5 * dp);
+    c.domain          = sph::Box{{x0, z0, 0}, {x1, ztop, 0}};
+    c.fills.clear();
+    c.wall_boxes = staged.wall_boxes;
+    c.wall_polylines.clear();
+    c.pressure_boundaries.clear();
+    c.rainfalls.clear();
+    c.end_time = staged.hold_time;
+    sph::FillRegion f;
+    f.phase = wph.name;
+    f.box   = sph::Box{{x0, z0, 0}, {x1, zg, 0}};
+    c.fills.push_back(f);
+    for (long i = 0; i < nx; ++i)
+      if (!in_wall[i] && rows[i] > 0)
+        {
+          const double xc = x0 + (i + 0.5) * dp;
+          f.box           = sph::Box{{xc - 0.5 * dp, zg, 0},
+                           {xc + 0.5 * dp, zg + rows[i] * dp, 0}};
+          c.fills.push_back(f);
+        }
+    f.phase = sph.name;
+    f.box   = sph::Box{{x0, z0, 0}, {x1, zg, 0}};
+    c.fills.push_back(f);
+
+    if (wall_left)
+      c.wall_boxes.push_back(sph::Box{{x0 - t, z0 - t, 0}, {x0, ztop + t, 0}});
+    if (wall_right)
+      c.wall_boxes.push_back(sph::Box{{x1, z0 - t, 0}, {x1 + t, ztop + t, 0}});
+    if (wall_floor)
+      c.wall_boxes.push_back(sph::Box{{x0 - t, z0 - t, 0}, {x1 + t, z0, 0}});
+
+    // Pressure boundaries of the cut faces.  A segment's layer carries the
+    // FEM head h_c and its vertical gradient at the segment's centre on the
+    // face: p(z) = rho_w g (h_c - z_c) + rho_b g (z_c - z) with
+    // rho_b = rho_w (1 - dh/dz) (so p = rho_w g (h - z) to first order).
+    std::vector<double> layer_density;
+    const double        seg = std::max(1u, staged.segment_spacings) * dp;
+    // With a hydrostatic start the layers begin at the hydrostatic head of
+    // their side (the free-water level of the column at the segment, the
+    // lower one under a wall) and reach the FEM heads after the ramp time,
+    // a loading path like the full-domain SPH's, whose seepage develops
+    // from hydrostatic reservoirs.
+    const bool ramp =
+      staged.initial_pore_pressure == "hydrostatic" && staged.ramp_time > 0;
+    auto add_segment = [&](const sph::Box &box,
+                           const double    xs,
+                           const double    zs,
+                           const char     *what) {
+      double               psi;
+      dealii::Tensor<1, 2> gh;
+      fem_state(problem, xs, zs, psi, gh, what);
+      sph::PressureBoundaryDescription b;
+      b.box             = box;
+      b.reference_level = zs;
+      b.pressures       = {rw * g_earth * psi};
+      b.times           = {0.0};
+      if (ramp)
+        {
+          const long col =
+            std::clamp<long>(std::lround(std::floor((xs - x0) / dp)),
+                             0,
+                             nx - 1);
+          b.pressures = {rw * g_earth * (zg + water_depth[col] - zs),
+                         rw * g_earth * psi};
+          b.times     = {0.0, staged.ramp_time};
+        }
+      b.phase    = wph.name;
+      b.porosity = n;
+      b.inflow   = true;
+      b.outflow  = true; // the seepage leaves through a cut face too
+      c.pressure_boundaries.push_back(b);
+      layer_density.push_back(rw * (1.0 - gh[1]));
+    };
+    const double eps = 1e-7;
+    for (int s_side = 0; s_side < 2; ++s_side)
+      {
+        if (s_side == 0 ? wall_left : wall_right)
+          continue;
+        const double xf = s_side == 0 ? x0 : x1;
+        const double xa = s_side == 0 ? x0 - t : x1, xb = xa + t;
+        for (double za = z0; za < zg - 1e-9; za += seg)
+          {
+            const double zb = std::min(zg, za + seg);
+            add_segment(sph::Box{{xa, za, 0}, {xb, zb, 0}},
+                        s_side == 0 ? xf + eps : xf - eps,
+                        0.5 * (za + zb),
+                        "cut face");
+          }
+        // The free water above the ground at the cut face: a layer with
+        // the FEM head on the ground (the reservoir or the tailwater),
+        // closed by a wall above it.
+        const long   i_edge = s_side == 0 ? 0 : nx - 1;
+        const double top    = zg + rows[i_edge] * dp;
+        if (!in_wall[i_edge] && rows[i_edge] > 0)
+          {
+            sph::PressureBoundaryDescription b;
+            b.box             = sph::Box{{xa, zg, 0}, {xb, top, 0}};
+            b.reference_level = top;
+            b.pressures       = {0.0};
+            b.times           = {0.0};
+            b.phase           = wph.name;
+            b.porosity        = 1.0;
+            b.outflow         = true;
+            c.pressure_boundaries.push_back(b);
+            layer_density.push_back(rw);
+          }
+        c.wall_boxes.push_back(
+          sph::Box{{xa, in_wall[i_edge] ? zg : top, 0}, {xb, ztop + t, 0}});
+      }
+    // The bottom's layers span the region's width only: a layer's inflow
+    // test looks across its whole lateral extent, so the corners below a
+    // cut side are wall (a layer there would turn the side layer's
+    // particles into fluid).
+    if (!wall_floor)
+      {
+        for (double xa = x0; xa < x1 - 1e-9; xa += seg)
+          {
+            const double xb = std::min(x1, xa + seg);
+            add_segment(sph::Box{{xa, z0 - t, 0}, {xb, z0, 0}},
+                        0.5 * (xa + xb),
+                        z0 + eps,
+                        "cut face");
+          }
+        if (!wall_left)
+          c.wall_boxes.push_back(sph::Box{{x0 - t, z0 - t, 0}, {x0, z0, 0}});
+        if (!wall_right)
+          c.wall_boxes.push_back(sph::Box{{x1, z0 - t, 0}, {x1 + t, z0, 0}});
+      }
+    s.n_pressure_segments = c.pressure_boundaries.size();
+
+    // The failure watch: Terzaghi's prism next to the downstream face of
+    // the wall at the pile, the water levels either side.
+    s.monitor         = sph_case.failure_monitor;
+    s.monitor.enabled = true;
+    if (fem.post.prism)
+      {
+        const double D  = fem.post.penetration;
+        double       xf = xp; // the downstream face of the pile's wall
+        for (const auto &w : staged.wall_boxes)
+          if (xp >= w.lower[0] && xp <= w.upper[0])
+            xf = side > 0 ? w.upper[0] : w.lower[0];
+        const double xa = xf, xb = xf + side * 0.5 * D;
+        s.monitor.prism =
+          sph::Box{{std::min(xa, xb), fem.post.ground_level - D, 0},
+                   {std::max(xa, xb), fem.post.ground_level, 0}};
+        s.monitor.tip = {xp, fem.post.ground_level - D, 0};
+        double xu     = xp; // the upstream face
+        for (const auto &w : staged.wall_boxes)
+          if (xp >= w.lower[0] && xp <= w.upper[0])
+            xu = side > 0 ? w.lower[0] : w.upper[0];
+        const auto probe = [&](const double xa_, const double xb_) {
+          return sph::Box{{std::min(xa_, xb_), zg, 0},
+                          {std::max(xa_, xb_), ztop, 0}};
+        };
+        s.monitor.tailwater_probe = probe(xf + side * dp, side > 0 ? x1 : x0);
+        s.monitor.upstream_probe  = probe(xu - side * dp, side > 0 ? x0 : x1);
+        s.monitor.has_upstream_probe = true;
+      }
+    else
+      s.monitor.enabled = false;
+
+    c.numerics.hydrostatic_initialisation = false; // the FEM state below
+    sph::validate(c);
+    s.prm                   = sph::solver_parameters<2>(c);
+    s.prm.rough_soil_layers = true; // the ground continues beyond a cut
+    for (std::size_t k = 0; k < layer_density.size(); ++k)
+      s.prm.pressure_boundaries[k].density = layer_density[k];
+    s.phases    = c.phases;
+    s.particles = sph::build_particles<2>(c);
+
+    // The state: pore water at rho_w g psi (FEM), free water hydrostatic
+    // below its level, the soil at the effective stress of the FEM pore
+    // pressure, sigma'_v = sigma_v - u with the total stress of the column
+    // (free water, saturated soil) above, sigma'_h = K0 sigma'_v (Jaky's
+    // K0 = 1 - sin phi); the layers at their boundary pressure.
+    auto        &ps = s.particles;
+    const double gamma_sat =
+      ((1.0 - n) * soil.specific_gravity + n) * rw * g_earth;
+    const double K0 = 1.0 - std::sin(std::atan(sph.soil.tan_phi));
+    const double gamma_b =
+      (1.0 - n) * (soil.specific_gravity - 1.0) * rw * g_earth;
+    auto column_of = [&](const double x) {
+      return std::clamp<long>(std::lround(std::floor((x - x0) / dp)),
+                              0,
+                              nx - 1);
+    };
+    for (std::size_t i = 0; i < ps.size(); ++i)
+      {
+        const double x = ps.x[i][0], z = ps.x[i][1];
+        if (ps.kind[i] == sph::ParticleKind::wall)
+          continue;
+        if (ps.kind[i] == sph::ParticleKind::pressure)
+          {
+            for (std::size_t k = 0; k < s.prm.pressure_boundaries.size(); ++k)
+              {
+                const auto &b = s.prm.pressure_boundaries[k];
+                if ((ps.x[i].array() >= b.lower.array()).all() &&
+                    (ps.x[i].array() <= b.upper.array()).all())
+                  {
+                    const double p = b.pressures[0] + b.density * g_earth *
+                                                        (b.reference_level - z);
+                    ps.p[i]   = p;
+                    ps.rho[i] = b.porosity * wph.density(std::max(p, 0.0), pb);
+                    break;
+                  }
+              }
+            continue;
+          }
+        const bool soil_particle = ps.phase[i] == soil_phase;
+        if (!soil_particle && ps.phase[i] != water)
+          continue;
+        const long col = column_of(x);
+        if (z > zg)
+          {
+            // free water
+            const double p = rw * g_earth * (zg + rows[col] * dp - z);
+            ps.rho[i]      = wph.density(std::max(p, 0.0), pb);
+            ps.p[i]        = std::max(p, 0.0);
+            continue;
+          }
+        double               psi;
+        dealii::Tensor<1, 2> gh;
+        fem_state(problem, x, z, psi, gh, "particle");
+        const double u = staged.initial_pore_pressure == "fem"
+                           ? rw * g_earth * std::max(psi, 0.0)
+                           : rw * g_earth * (zg + water_depth[col] - z);
+        if (!soil_particle)
+          {
+            ps.rho[i] = ps.porosity[i] * wph.density(u, pb);
+            ps.p[i]   = u;
+            continue;
+          }
+        // Geostatic: the buoyant weight of the soil above, without the
+        // seepage force (see the comment above).
+        (void)gamma_sat;
+        const double sv    = std::max(0.0, gamma_b * (zg - z));
+        ps.stress[i]       = -K0 * sv * sph::Tensor3::Identity();
+        ps.stress[i](1, 1) = -sv;
+      }
+
+    // Masses [kg per m of width]: particles by kind, the mesh's by a
+    // midpoint rule at dp/8 over the region (the FEM water content θ(ψ)).
+    auto &ms = s.mass;
+    for (std::size_t i = 0; i < ps.size(); ++i)
+      {
+        if (ps.kind[i] != sph::ParticleKind::fluid)
+          continue;
+        if (ps.phase[i] == soil_phase)
+          ms.soil_particles += ps.m[i];
+        else if (ps.phase[i] == water)
+          (ps.x[i][1] > zg ? ms.free_water_particles
+                           : ms.pore_water_particles) += ps.m[i];
+      }
+    const double sub  = dp / 8;
+    const auto   fine = seed_lattice<2>(
+      problem.get_mapping(),
+      dh,
+      [&](const auto &cell) {
+        const auto bb = cell->bounding_box();
+        return bb.upper_bound(0) >= x0 && bb.lower_bound(0) <= x1 &&
+               bb.upper_bound(1) >= z0 && bb.lower_bound(1) <= zg;
+      },
+      sub,
+      dealii::Point<2>(x0, z0));
+    const auto psi_fine = evaluate_at_particles<2>(problem.get_mapping(),
+                                                   dh,
+                                                   problem.solution(),
+                                                   fine);
+    for (std::size_t k = 0; k < fine.size(); ++k)
+      {
+        const auto &p = fine.position[k];
+        if (p[0] < x0 || p[0] > x1 || p[1] < z0 || p[1] > zg)
+          continue;
+        bool walled = false;
+        for (const auto &w : staged.wall_boxes)
+          walled = walled || in_box2(w, p[0], p[1]);
+        if (walled)
+          {
+            ms.wall_volume += fine.volume[k];
+            continue;
+          }
+        const auto &sk = problem.soil(fine.cell[k]->material_id());
+        ms.soil_mesh +=
+          (1.0 - sk.porosity) * sk.specific_gravity * rw * fine.volume[k];
+        ms.pore_water_mesh +=
+          sk.water_content(psi_fine[k]) * rw * fine.volume[k];
+      }
+    for (long i = 0; i < nx; ++i)
+      if (!in_wall[i])
+        ms.free_water_mesh += rw * (level[i] - zg) * dp;
+    return s;
+  }
+} // namespace seepfail::coupling

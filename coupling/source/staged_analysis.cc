@@ -1,0 +1,645 @@
+// The staged seepage-to-failure analysis (staged_analysis.h): the case-file
+// entries and the driver FEM -> hand-off -> SPH -> mapping back -> FEM.
+#include <seepfail/common/csv.h>
+#include <seepfail/common/progress.h>
+#include <seepfail/coupling/particle_mesh_transfer.h>
+#include <seepfail/coupling/staged_analysis.h>
+#include <seepfail/fem/seepage_output.h>
+#include <seepfail/sph/failure_monitor.h>
+#include <seepfail/sph/output.h>
+
+#include <deal.II/base/patterns.h>
+#include <deal.II/lac/vector.h>
+
+#include <omp.h>
+
+#include <chrono>
+#include <cmath>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <limits>
+#include <map>
+#include <sstream>
+#include <stdexcept>
+
+namespace seepfail::coupling
+{
+  namespace
+  {
+    std::string
+    trimmed(const std::string &s)
+    {
+      const auto a = s.find_first_not_of(" \t");
+      if (a == std::string::npos)
+        return "";
+      const auto b = s.find_last_not_of(" \t");
+      return s.substr(a, b - a + 1);
+    }
+
+    std::vector<double>
+    numbers(const std::string &entry, const std::string &text)
+    {
+      std::vector<double> v;
+      std::string         item;
+      std::string         t = text;
+      for (char &ch : t)
+        if (ch == ';')
+          ch = ',';
+      std::istringstream in(t);
+      while (std::getline(in, item, ','))
+        {
+          item = trimmed(item);
+          if (item.empty())
+            continue;
+          std::size_t used = 0;
+          double      x    = 0;
+          try
+            {
+              x = std::stod(item, &used);
+            }
+          catch (...)
+            {
+              used = 0;
+            }
+          if (used == 0 || !trimmed(item.substr(used)).empty())
+            throw std::runtime_error("entry 'Staged/" + entry + "' = '" + text +
+                                     "': '" + item + "' is not a number");
+          v.push_back(x);
+        }
+      return v;
+    }
+
+    /** Thrown from the FEM's output callback when the SPH reports the
+     *  ground failed and the analysis stops there. */
+    struct GroundCollapsed
+    {};
+  } // namespace
+
+  void
+  StagedParameters::declare_parameters(dealii::ParameterHandler &prm)
+  {
+    using dealii::Patterns::Bool;
+    using dealii::Patterns::Double;
+    using dealii::Patterns::Integer;
+    using dealii::Patterns::Selection;
+    prm.enter_subsection("Staged");
+    prm.declare_entry("Criterion",
+                      "prism",
+                      Selection("prism|local|time"),
+                      "When the FEM hands a region to the SPH: prism = "
+                      "Terzaghi's prism FS (FEM/Postprocessing/Terzaghi "
+                      "prism) at or below the threshold; local = local FS = "
+                      "i_cr / i_up below the threshold over a connected area "
+                      "of at least 'Minimum area'; time = at 'Hand-off "
+                      "time'.  Checked at every FEM output time.");
+    prm.declare_entry("Safety factor threshold",
+                      "1",
+                      Double(0),
+                      "FS below which the criterion holds [-]");
+    prm.declare_entry("Minimum area",
+                      "0",
+                      Double(0),
+                      "Smallest connected area with local FS below the "
+                      "threshold (criterion local) [m^2]");
+    prm.declare_entry("Hand-off time",
+                      "0",
+                      Double(0),
+                      "FEM time of the hand-off (criterion time) [s]");
+    prm.declare_entry("Buffer",
+                      "0.1",
+                      Double(0),
+                      "Distance by which the failing area is dilated into "
+                      "the hand-off region (which also reaches up to the "
+                      "ground surface) [m]");
+    prm.declare_entry("Region",
+                      "",
+                      dealii::Patterns::Anything(),
+                      "x0,z0 ; x1,z1 [m]: the hand-off region instead of "
+                      "the one the criterion finds (needed by criterion "
+                      "time); empty: from the criterion");
+    prm.declare_entry("Hold time",
+                      "0.8",
+                      Double(0),
+                      "SPH time of each hand-off [s]: the FEM heads at the "
+                      "hand-off are held this long");
+    prm.declare_entry("Maximum hand-offs",
+                      "10",
+                      Integer(1),
+                      "Most hand-offs in one analysis");
+    prm.declare_entry("Head increment",
+                      "0.005",
+                      Double(0),
+                      "A further hand-off only after the head difference "
+                      "has grown by this since the last one whose ground "
+                      "stood [m]");
+    prm.declare_entry("Wall boxes",
+                      "",
+                      dealii::Patterns::Anything(),
+                      "SPH walls inside the region that the mesh has as "
+                      "slits (a sheet pile), x0,z0 ; x1,z1 | ... [m]");
+    prm.declare_entry("Boundary segment",
+                      "3",
+                      Integer(1),
+                      "Length of one pressure-boundary segment along a cut "
+                      "face of the region, in particle spacings [-]; each "
+                      "carries the FEM head at its centre");
+    prm.declare_entry("Initial pore pressure",
+                      "hydrostatic",
+                      Selection("hydrostatic|fem"),
+                      "Pore pressure the SPH starts from: hydrostatic below "
+                      "each column's free-water level (the FEM heads enter "
+                      "through the pressure boundaries of the cut faces "
+                      "within the seepage diffusion time), or fem (rho_w g "
+                      "psi of the FEM at each particle)");
+    prm.declare_entry("Ramp time",
+                      "0.2",
+                      Double(0),
+                      "With Initial pore pressure = hydrostatic: SPH time "
+                      "over which the heads of the cut faces go linearly "
+                      "from hydrostatic to the FEM's [s] (included in the "
+                      "hold time)");
+    prm.declare_entry("Cut faces",
+                      "inflow only",
+                      Selection("inflow only|any"),
+                      "Where the region may cut the ground: inflow only = a "
+                      "face across which the FEM seepage leaves anywhere is "
+                      "moved out to the mesh boundary (the SPH's outlet "
+                      "layers let the ground fail early); any = every face "
+                      "of the dilated region");
+    prm.declare_entry("Measured critical head",
+                      "0",
+                      Double(0),
+                      "The experiment's critical head difference, for the "
+                      "report's comparison [m]; 0: none");
+    prm.declare_entry("Stop at failure",
+                      "true",
+                      Bool(),
+                      "Stop the FEM when the SPH reports the ground failed");
+    prm.leave_subsection();
+  }
+
+  void
+  StagedParameters::parse_parameters(dealii::ParameterHandler &prm)
+  {
+    prm.enter_subsection("Staged");
+    criterion              = prm.get("Criterion");
+    threshold              = prm.get_double("Safety factor threshold");
+    min_area               = prm.get_double("Minimum area");
+    time                   = prm.get_double("Hand-off time");
+    buffer                 = prm.get_double("Buffer");
+    hold_time              = prm.get_double("Hold time");
+    max_handoffs           = prm.get_integer("Maximum hand-offs");
+    head_increment         = prm.get_double("Head increment");
+    segment_spacings       = prm.get_integer("Boundary segment");
+    stop_at_failure        = prm.get_bool("Stop at failure");
+    initial_pore_pressure  = prm.get("Initial pore pressure");
+    ramp_time              = prm.get_double("Ramp time");
+    cut_faces              = prm.get("Cut faces");
+    measured_critical_head = prm.get_double("Measured critical head");
+    const std::string r    = prm.get("Region");
+    region.clear();
+    if (!trimmed(r).empty())
+      {
+        region = numbers("Region", r);
+        if (region.size() != 4 || !(region[2] > region[0]) ||
+            !(region[3] > region[1]))
+          throw std::runtime_error("entry 'Staged/Region' = '" + r +
+                                   "': allowed is x0,z0 ; x1,z1 [m] with "
+                                   "x1 > x0 and z1 > z0");
+      }
+    wall_boxes.clear();
+    const std::string  w = prm.get("Wall boxes");
+    std::string        item;
+    std::istringstream in(w);
+    while (std::getline(in, item, '|'))
+      {
+        if (trimmed(item).empty())
+          continue;
+        const auto v = numbers("Wall boxes", item);
+        if (v.size() != 4 || !(v[2] > v[0]) || !(v[3] > v[1]))
+          throw std::runtime_error("entry 'Staged/Wall boxes' = '" + w +
+                                   "': each box is x0,z0 ; x1,z1 [m] with "
+                                   "x1 > x0 and z1 > z0, boxes separated "
+                                   "by '|'");
+        wall_boxes.push_back(sph::Box{{v[0], v[1], 0}, {v[2], v[3], 0}});
+      }
+    if (hold_time <= 0)
+      throw std::runtime_error("entry 'Staged/Hold time' must be positive [s]");
+    prm.leave_subsection();
+  }
+
+  namespace
+  {
+    /** The largest total head or reservoir level prescribed at @p t less
+     *  the tailwater head of the prism check [m]. */
+    double
+    head_difference(const fem::SeepageParameters &fem, const double t)
+    {
+      double h = -std::numeric_limits<double>::infinity();
+      for (const auto &bc : fem.boundaries)
+        if ((bc.type == "total head" || bc.type == "reservoir") &&
+            !bc.hydrograph.rows.empty())
+          h = std::max(h, bc.hydrograph.value(t));
+      return h - fem.post.tailwater_head;
+    }
+
+    /** One hand-off's record. */
+    struct HandOffRecord
+    {
+      double        fem_time = 0, delta_h = 0, prism_fs = 0;
+      HandOffRegion region;
+      HandOffMass   mass;
+      std::size_t   particles    = 0;
+      unsigned      segments     = 0;
+      bool          failed       = false;
+      double        failure_time = 0, sph_delta_h = 0, tip_speed = 0;
+      double        max_uplift = 0, sph_seconds = 0, sph_end = 0;
+      double        upstream_level = 0, tailwater_level = 0;
+      unsigned long steps = 0;
+    };
+
+    /** Run the SPH of one hand-off; writes handoff_NN_* files. */
+    void
+    run_sph(HandOffState               &state,
+            const std::string          &stem,
+            const sph::CaseDescription &sph_case,
+            const StagedParameters     &staged,
+            RunDirectory               &run,
+            HandOffRecord              &rec,
+            sph::ParticleSet<2>        &final_particles)
+    {
+      const auto     start = std::chrono::steady_clock::now();
+      sph::Solver<2> solver(state.prm, state.phases, state.particles);
+      sph::ParticleSnapshots<2> snapshots(run, stem + "_particles");
+      std::unique_ptr<sph::FailureMonitor<2>> monitor;
+      std::ofstream                           csv;
+      if (state.monitor.enabled)
+        {
+          monitor =
+            std::make_unique<sph::FailureMonitor<2>>(state.monitor, solver);
+          csv.open(run.file(stem + "_sph_monitor.csv"));
+          csv << sph::FailureMonitor<2>::csv_header() << "\n";
+          run.add_file(stem + "_sph_monitor.csv",
+                       "SPH of a hand-off: levels, Delta H, uplift and "
+                       "velocity of Terzaghi's prism, tip speed over time");
+        }
+      auto output = [&]() {
+        if (sph_case.write_snapshots)
+          snapshots.write(solver);
+        if (monitor)
+          {
+            const auto s   = monitor->evaluate(solver);
+            rec.max_uplift = std::max(rec.max_uplift, s.prism_uplift);
+            csv << sph::FailureMonitor<2>::csv_row(s) << "\n" << std::flush;
+          }
+      };
+      output();
+      const double dt_out = sph_case.output_interval;
+      try
+        {
+          while (solver.time() < staged.hold_time * (1 - 1e-12))
+            {
+              if (monitor && monitor->failed() &&
+                  solver.time() >= monitor->at_failure().time +
+                                     sph_case.failure_monitor.stop_after -
+                                     1e-12)
+                break;
+              const double k = std::floor(solver.time() / dt_out + 1e-9) + 1;
+              solver.advance_to(std::min(staged.hold_time, k * dt_out));
+              output();
+            }
+        }
+      catch (const sph::SphFailure &e)
+        {
+          throw std::runtime_error(
+            stem + ": the SPH stopped at t = " + std::to_string(solver.time()) +
+            " s: " + e.what());
+        }
+      if (monitor && monitor->failed())
+        {
+          rec.failed       = true;
+          rec.failure_time = monitor->at_failure().time;
+          rec.sph_delta_h  = monitor->at_failure().head_difference;
+          rec.tip_speed    = monitor->at_failure().tip_speed;
+        }
+      rec.steps   = solver.n_steps();
+      rec.sph_end = solver.time();
+      rec.sph_seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start)
+          .count();
+      final_particles = solver.particles();
+      // The last state for the report's snapshot figure (no HDF5 reader
+      // needed): position, velocity, phase name, kind.
+      {
+        std::ofstream out(run.file(stem + "_particles_final.csv"));
+        out << "# SPH particles at the end of " << stem
+            << " (t = " << solver.time() << " s); kind: fluid, wall, pressure\n"
+            << "x_m,z_m,vx_m_per_s,vz_m_per_s,phase,kind\n";
+        const auto &ps = solver.particles();
+        for (std::size_t i = 0; i < ps.size(); ++i)
+          out << ps.x[i][0] << "," << ps.x[i][1] << "," << ps.v[i][0] << ","
+              << ps.v[i][1] << ","
+              << (ps.kind[i] == sph::ParticleKind::wall
+                    ? std::string("wall")
+                    : state.phases[ps.phase[i]].name)
+              << ","
+              << (ps.kind[i] == sph::ParticleKind::fluid
+                    ? "fluid"
+                    : (ps.kind[i] == sph::ParticleKind::wall ? "wall"
+                                                             : "pressure"))
+              << "\n";
+        run.add_file(stem + "_particles_final.csv",
+                     "SPH particles at the end of the hand-off");
+      }
+    }
+  } // namespace
+
+  void
+  run_staged_analysis(const fem::SeepageParameters &fem,
+                      const sph::CaseDescription   &sph_case,
+                      const StagedParameters       &staged,
+                      RunDirectory                 &run,
+                      MPI_Comm                      comm)
+  {
+    if (fem.dim != 2 || sph_case.dim != 2)
+      throw std::runtime_error(
+        "Analysis = staged: this version is two-dimensional (FEM and SPH "
+        "Dimension = 2)");
+    if (dealii::Utilities::MPI::n_mpi_processes(comm) != 1)
+      throw std::runtime_error(
+        "Analysis = staged runs on one MPI process in this version (the SPH "
+        "uses OpenMP threads); start it without mpirun");
+    if (fem.time.mode != "transient")
+      throw std::runtime_error(
+        "Analysis = staged needs FEM/Time/Mode = transient (the FEM marches "
+        "the hydrograph and hands off when the criterion holds)");
+    fem.validate();
+    const auto t_start = std::chrono::steady_clock::now();
+
+    fem::RichardsProblem<2> problem(fem, comm);
+    problem.setup();
+    fem::SeepageOutput<2> output(problem, run);
+    const auto            n_cells =
+      problem.get_dof_handler().get_triangulation().n_active_cells();
+    // Cell fields of the mapping back, shown in every VTU from the start.
+    dealii::Vector<float> porosity(n_cells), disp_x(n_cells), disp_z(n_cells),
+      k_factor(n_cells);
+    for (const auto &cell : problem.get_dof_handler().active_cell_iterators())
+      porosity[cell->active_cell_index()] =
+        problem.soil(cell->material_id()).porosity;
+    k_factor = 1.0f;
+    output.add_cell_field("sph_porosity", porosity);
+    output.add_cell_field("sph_displacement_x", disp_x);
+    output.add_cell_field("sph_displacement_z", disp_z);
+    output.add_cell_field("conductivity_factor", k_factor);
+
+    CsvTable table(run.file("staged_handoffs.csv"),
+                   {"handoff",
+                    "fem_time_s",
+                    "delta_H_m",
+                    "prism_safety_factor",
+                    "min_local_safety_factor",
+                    "low_fs_area_m2",
+                    "region_x0_m",
+                    "region_z0_m",
+                    "region_x1_m",
+                    "region_z1_m",
+                    "particles",
+                    "pressure_segments",
+                    "soil_mass_error",
+                    "water_mass_error",
+                    "sph_upstream_level_m",
+                    "sph_tailwater_level_m",
+                    "sph_failed",
+                    "sph_failure_time_s",
+                    "sph_delta_H_at_failure_m",
+                    "sph_tip_speed_m_per_s",
+                    "sph_max_uplift_m",
+                    "sph_steps",
+                    "sph_wall_s"},
+                   {"one row per FEM -> SPH hand-off: the FEM state that "
+                    "triggered it, the region, the hand-off's mass balance "
+                    "(particles / mesh - 1), the SPH's result"});
+    run.add_file("staged_handoffs.csv",
+                 "hand-offs: criterion, region, mass balance, SPH failure");
+
+    std::vector<HandOffRecord> records;
+    double           last_standing = -std::numeric_limits<double>::infinity();
+    double           sph_seconds   = 0;
+    bool             collapsed     = false;
+    ProgressReporter progress(std::cerr,
+                              ProgressReporter::stderr_is_terminal(),
+                              "staged",
+                              fem.time.end_time);
+
+    auto hand_off = [&]() {
+      const double t  = problem.time();
+      const double dh = head_difference(fem, t);
+      if (records.size() >= staged.max_handoffs ||
+          (!(dh > 0) && staged.criterion != "time") ||
+          dh < last_standing + staged.head_increment - 1e-12)
+        return;
+      const double  prism_fs = fem.post.prism
+                                 ? output.terzaghi_prism().safety_factor
+                                 : std::numeric_limits<double>::infinity();
+      HandOffRegion region;
+      if (!find_hand_off_region(problem, fem, staged, prism_fs, region))
+        return;
+      HandOffRecord rec;
+      rec.fem_time = t;
+      rec.delta_h  = dh;
+      rec.prism_fs = prism_fs;
+      rec.region   = region;
+      std::ostringstream stem;
+      stem << "handoff_" << std::setw(2) << std::setfill('0')
+           << records.size() + 1;
+      auto state    = seed_hand_off(problem, fem, sph_case, staged, region);
+      rec.mass      = state.mass;
+      rec.particles = state.particles.size();
+      rec.segments  = state.n_pressure_segments;
+      rec.upstream_level  = state.upstream_level;
+      rec.tailwater_level = state.tailwater_level;
+      int soil_phase      = -1;
+      for (std::size_t k = 0; k < state.phases.size(); ++k)
+        if (state.phases[k].is_soil())
+          soil_phase = static_cast<int>(k);
+      // The initial soil positions by id, for the displacement.
+      std::map<std::uint32_t, sph::Vec<2>> x0;
+      for (std::size_t i = 0; i < state.particles.size(); ++i)
+        if (state.particles.kind[i] == sph::ParticleKind::fluid &&
+            state.particles.phase[i] == soil_phase)
+          x0[state.particles.id[i]] = state.particles.x[i];
+      sph::ParticleSet<2> after;
+      run_sph(state, stem.str(), sph_case, staged, run, rec, after);
+      sph_seconds += rec.sph_seconds;
+
+      // Particles -> mesh: Shepard-normalised porosity and displacement of
+      // the soil at the mesh nodes (particle_mesh_transfer.h), averaged per
+      // cell; the conductivity follows the void ratio (Kozeny-Carman).
+      std::vector<dealii::Point<2>> pos;
+      std::vector<double>           nv, ux, uz, vol;
+      for (std::size_t i = 0; i < after.size(); ++i)
+        if (after.kind[i] == sph::ParticleKind::fluid &&
+            after.phase[i] == soil_phase)
+          {
+            pos.emplace_back(after.x[i][0], after.x[i][1]);
+            nv.push_back(after.porosity[i]);
+            const auto        it = x0.find(after.id[i]);
+            const sph::Vec<2> d  = it == x0.end()
+                                     ? sph::Vec<2>::Zero()
+                                     : sph::Vec<2>(after.x[i] - it->second);
+            ux.push_back(d[0]);
+            uz.push_back(d[1]);
+            vol.push_back(after.m[i] / after.rho[i]);
+          }
+      const double        h   = sph_case.h_factor * sph_case.dp;
+      const auto         &dh_ = problem.get_dof_handler();
+      std::vector<double> n_nodal, ux_nodal, uz_nodal;
+      std::vector<bool>   covered;
+      shepard_to_mesh<2>(pos,
+                         nv,
+                         vol,
+                         h,
+                         problem.get_mapping(),
+                         dh_,
+                         n_nodal,
+                         covered);
+      shepard_to_mesh<2>(pos,
+                         ux,
+                         vol,
+                         h,
+                         problem.get_mapping(),
+                         dh_,
+                         ux_nodal,
+                         covered);
+      shepard_to_mesh<2>(pos,
+                         uz,
+                         vol,
+                         h,
+                         problem.get_mapping(),
+                         dh_,
+                         uz_nodal,
+                         covered);
+      if (problem.conductivity_factor.empty())
+        problem.conductivity_factor.assign(n_cells, 1.0);
+      std::vector<dealii::types::global_dof_index> dofs(
+        dh_.get_fe().n_dofs_per_cell());
+      const auto &R = state.description.domain;
+      for (const auto &cell : dh_.active_cell_iterators())
+        {
+          const auto c = cell->center();
+          if (c[0] < R.lower[0] || c[0] > R.upper[0] || c[1] < R.lower[1])
+            continue;
+          cell->get_dof_indices(dofs);
+          double sn = 0, sx = 0, sz = 0;
+          int    k = 0;
+          for (const auto d : dofs)
+            if (covered[d])
+              sn += n_nodal[d], sx += ux_nodal[d], sz += uz_nodal[d], ++k;
+          if (k == 0)
+            continue;
+          const auto  &soil = problem.soil(cell->material_id());
+          const double nc   = std::clamp(sn / k, 0.05, 0.95);
+          const auto   id   = cell->active_cell_index();
+          porosity[id]      = nc;
+          disp_x[id]        = sx / k;
+          disp_z[id]        = sz / k;
+          const double f = kozeny_carman_ratio(nc / (1 - nc), soil.void_ratio);
+          problem.conductivity_factor[id] = f;
+          k_factor[id]                    = f;
+        }
+
+      table.add_row({double(records.size() + 1),
+                     rec.fem_time,
+                     rec.delta_h,
+                     rec.prism_fs,
+                     region.min_local_fs,
+                     region.low_fs_area,
+                     R.lower[0],
+                     R.lower[1],
+                     R.upper[0],
+                     state.description.fills.front().box.upper[1],
+                     double(rec.particles),
+                     double(rec.segments),
+                     rec.mass.soil_error(),
+                     rec.mass.water_error(),
+                     rec.upstream_level,
+                     rec.tailwater_level,
+                     rec.failed ? 1.0 : 0.0,
+                     rec.failed ? rec.failure_time : NAN,
+                     rec.failed ? rec.sph_delta_h : NAN,
+                     rec.failed ? rec.tip_speed : NAN,
+                     rec.max_uplift,
+                     double(rec.steps),
+                     rec.sph_seconds});
+      table.flush();
+      records.push_back(rec);
+      if (!rec.failed)
+        last_standing = dh;
+      else
+        {
+          collapsed = true;
+          if (staged.stop_at_failure)
+            throw GroundCollapsed{};
+        }
+    };
+
+    try
+      {
+        problem.run([&]() {
+          output.write();
+          hand_off();
+          std::ostringstream note;
+          note << records.size()
+               << " hand-offs, dt = " << problem.last_step_size << " s";
+          progress.update(problem.time(), problem.n_steps, note.str());
+          run.checkpoint();
+        });
+      }
+    catch (const GroundCollapsed &)
+      {
+        output.write(); // the state with the mapped-back ground
+      }
+    progress.finish();
+    output.finish();
+
+    nlohmann::json list = nlohmann::json::array();
+    for (const auto &r : records)
+      list.push_back(
+        {{"fem_time_s", r.fem_time},
+         {"delta_H_m", r.delta_h},
+         {"prism_safety_factor", r.prism_fs},
+         {"reason", r.region.reason},
+         {"region_m", {r.region.x0, r.region.z0, r.region.x1, r.region.z1}},
+         {"particles", r.particles},
+         {"soil_mass_error", r.mass.soil_error()},
+         {"water_mass_error", r.mass.water_error()},
+         {"pile_wall_area_m2", r.mass.wall_volume},
+         {"sph_failed", r.failed},
+         {"sph_failure_time_s", r.failed ? r.failure_time : -1.0},
+         {"sph_delta_H_at_failure_m", r.failed ? r.sph_delta_h : -1.0},
+         {"sph_max_uplift_m", r.max_uplift},
+         {"sph_wall_s", r.sph_seconds}});
+    run.set_result("staged_handoffs", list);
+    run.set_result("staged_n_handoffs", records.size());
+    run.set_result("staged_ground_failed", collapsed);
+    if (collapsed)
+      {
+        run.set_result("staged_delta_H_at_failure_m", records.back().delta_h);
+        run.set_result("staged_sph_delta_H_at_failure_m",
+                       records.back().sph_delta_h);
+        run.set_result("staged_fem_time_at_failure_s", records.back().fem_time);
+      }
+    if (std::isfinite(last_standing))
+      run.set_result("staged_last_standing_delta_H_m", last_standing);
+    const double wall =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start)
+        .count();
+    if (staged.measured_critical_head > 0)
+      run.set_result("measured_critical_head_m", staged.measured_critical_head);
+    run.set_result("staged_sph_wall_s", sph_seconds);
+    run.set_result("staged_wall_s", wall);
+    run.set_result("staged_threads", omp_get_max_threads());
+  }
+} // namespace seepfail::coupling
