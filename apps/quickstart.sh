@@ -14,8 +14,8 @@ set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 build=${SEEPFAIL_BUILD_DIR:-$root/build}
 jobs=${SEEPFAIL_JOBS:-$(nproc)}
-default_case=$root/apps/cases/sheet_pile_raising.prm
-default_output=$root/results/sheet_pile_raising
+default_case=$root/apps/cases/staged_sheet_pile_loose.prm
+default_output=$root/results/staged_sheet_pile_loose
 mode=${1:-run}
 
 say() { printf 'seepfail: %s\n' "$*" >&2; }
