@@ -228,6 +228,37 @@ namespace seepfail::sph
   }
 
 
+  namespace
+  {
+    /** Whether @p x lies within the lateral extent of the open layer @p b;
+     *  then its inflow @p axis, how far @p x lies beyond the layer's inner
+     *  face into the domain (@p beyond, negative inside the layer) and the
+     *  layer's @p thickness. */
+    template <int dim>
+    bool
+    beside_layer(const PressureBoundary<dim> &b,
+                 const Vec<dim>              &x,
+                 int                         &axis,
+                 double                      &beyond,
+                 double                      &thickness)
+    {
+      axis = -1;
+      for (int d = 0; d < dim; ++d)
+        if (b.inflow_normal[d] != 0)
+          axis = d;
+      if (axis < 0)
+        return false;
+      for (int d = 0; d < dim; ++d)
+        if (d != axis && (x[d] < b.lower[d] || x[d] > b.upper[d]))
+          return false;
+      const double sgn  = b.inflow_normal[axis];
+      const double face = sgn > 0 ? b.upper[axis] : b.lower[axis];
+      thickness         = b.upper[axis] - b.lower[axis];
+      beyond            = sgn * (x[axis] - face);
+      return true;
+    }
+  } // namespace
+
   template <int dim>
   void
   Solver<dim>::open_boundaries()
@@ -248,23 +279,11 @@ namespace seepfail::sph
               continue;
             for (const auto &b : prm.pressure_boundaries)
               {
-                if (!b.outflow)
-                  continue;
-                int axis = -1;
-                for (int d = 0; d < dim; ++d)
-                  if (b.inflow_normal[d] != 0)
-                    axis = d;
-                bool lateral = true;
-                for (int d = 0; d < dim; ++d)
-                  if (d != axis)
-                    lateral = lateral && ps.x[i][d] >= b.lower[d] &&
-                              ps.x[i][d] <= b.upper[d];
-                const double sgn  = b.inflow_normal[axis];
-                const double face = sgn > 0 ? b.upper[axis] : b.lower[axis];
-                const double far  = sgn > 0 ? b.lower[axis] : b.upper[axis];
-                if (lateral && sgn * (ps.x[i][axis] - far) < 0 &&
-                    sgn * (ps.x[i][axis] - face) >
-                      -3 * (b.upper[axis] - b.lower[axis]))
+                int    axis;
+                double beyond, thickness;
+                if (b.outflow &&
+                    beside_layer(b, ps.x[i], axis, beyond, thickness) &&
+                    beyond < -thickness && beyond > -3 * thickness)
                   {
                     keep[i] = 0;
                     gone    = true;
@@ -283,23 +302,11 @@ namespace seepfail::sph
         const bool fluid = ps.kind[i] == ParticleKind::fluid;
         for (const auto &b : prm.pressure_boundaries)
           {
-            int axis = -1;
-            for (int d = 0; d < dim; ++d)
-              if (b.inflow_normal[d] != 0)
-                axis = d;
-            if (axis < 0)
+            int    axis;
+            double beyond, thickness;
+            if (!beside_layer(b, ps.x[i], axis, beyond, thickness))
               continue;
-            bool lateral = true;
-            for (int d = 0; d < dim; ++d)
-              if (d != axis)
-                lateral = lateral && ps.x[i][d] >= b.lower[d] &&
-                          ps.x[i][d] <= b.upper[d];
-            const double sgn       = b.inflow_normal[axis];
-            const double face      = sgn > 0 ? b.upper[axis] : b.lower[axis];
-            const double thickness = b.upper[axis] - b.lower[axis];
-            const double beyond    = sgn * (ps.x[i][axis] - face);
-            if (!lateral)
-              continue;
+            const double sgn = b.inflow_normal[axis];
             if (fluid)
               {
                 // Fluid pushed back into the layer joins it (outflow).
