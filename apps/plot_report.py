@@ -19,7 +19,10 @@ What it draws, from what the folder holds:
     staged_handoffs.png (Delta H and prism FS of every FEM -> SPH hand-off,
     stood / failed), staged_uplift.png (prism uplift over SPH time, one line
     per hand-off) and staged_sph_NN.png (the last hand-off's particles at the
-    end, soil coloured by speed).  Each is drawn only from the files present.
+    end, soil coloured by speed).  Each is drawn only from the files present;
+  * a comparison (`seepfail compare`: compare.csv) -> compare.png, the
+    failure head of each analysis (the full-domain SPH's bracket of held
+    heads) against the experiment, and their wall times.
 """
 import csv
 import json
@@ -568,6 +571,71 @@ def plot_staged(out_dir):
     return written
 
 
+def plot_compare(out_dir):
+    """compare.csv (seepfail compare) -> compare.png: failure heads against
+    the experiment, and wall times."""
+    path = os.path.join(out_dir, "compare.csv")
+    if not os.path.isfile(path):
+        return []
+    rows = []
+    with open(path, newline="") as f:
+        for r in csv.DictReader(f):
+            rows.append(r)
+    if not rows:
+        return []
+
+    def num(v):
+        try:
+            x = float(v)
+        except (TypeError, ValueError):
+            return float("nan")
+        return x
+
+    names = [r["analysis"] for r in rows]
+    fail = [1000 * num(r["failure_head_m"]) for r in rows]
+    low = [1000 * num(r["last_standing_head_m"]) for r in rows]
+    wall = [num(r["wall_s"]) for r in rows]
+    measured = 1000 * num(rows[0].get("measured_critical_head_m"))
+    fig, (ax, bx) = plt.subplots(1, 2, figsize=(10, 0.6 * len(rows) + 2.2),
+                                 gridspec_kw={"width_ratios": [3, 2]})
+    y = list(range(len(rows)))[::-1]
+    for k, (yk, f, lo) in enumerate(zip(y, fail, low)):
+        colour = "C%d" % k
+        if finite(f):
+            ax.barh(yk, f, color=colour, alpha=0.8)
+            ax.text(f, yk, " %.0f" % f, va="center", fontsize=9)
+        if finite(lo) and finite(f) and names[k].startswith("full-domain"):
+            # the bracket: stood at lo, failed at f
+            ax.barh(yk, f - lo, left=lo, color="none", edgecolor="k",
+                    hatch="//", label="full-domain bracket (stood, failed]")
+        elif finite(lo) and not finite(f):
+            ax.barh(yk, lo, color=colour, alpha=0.3)
+            ax.text(lo, yk, " > %.0f (stood)" % lo, va="center", fontsize=9)
+    if finite(measured) and measured > 0:
+        ax.axvline(measured, color="k", ls="--",
+                   label="experiment %.0f mm (seed P1 Table 2.1.1)" % measured)
+    ax.set_yticks(y)
+    ax.set_yticklabels(names)
+    ax.set_xlabel("water-level difference at failure dH [mm]")
+    ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.2), ncol=2,
+              fontsize=8)
+    ax.set_title("failure head")
+    bx.barh(y, wall, color=["C%d" % k for k in range(len(rows))], alpha=0.8)
+    for yk, w in zip(y, wall):
+        if finite(w):
+            bx.text(w, yk, " %.0f s" % w, va="center", fontsize=9)
+    bx.set_xscale("log")
+    shown = [w for w in wall if finite(w) and w > 0]
+    if shown:
+        bx.set_xlim(min(shown) / 2, max(shown) * 3)
+    bx.set_yticks(y)
+    bx.set_yticklabels([])
+    bx.set_xlabel("wall time [s] (log)")
+    bx.set_title("wall time")
+    fig.tight_layout()
+    return [save(fig, out_dir, "compare")]
+
+
 def main():
     if len(sys.argv) != 2 or not os.path.isdir(sys.argv[1]):
         print("usage: plot_report.py OUTPUT_DIR", file=sys.stderr)
@@ -601,6 +669,7 @@ def main():
     if fields:
         written.extend(plot_field(fields[-1], out_dir))
     written.extend(plot_staged(out_dir))
+    written.extend(plot_compare(out_dir))
     for png in written:
         print(png)
     return 0

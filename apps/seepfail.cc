@@ -1,6 +1,7 @@
 /**
  * @file seepfail.cc
- * @brief The seepfail command: run, check, params, bench.
+ * @brief The seepfail command: run, check, params, compare, holding-tests,
+ *        bench.
  *
  * Exit codes: 0 success; 1 the analysis failed while running; 2 bad input
  * (usage, case file) -- in that case nothing was computed or written.
@@ -9,6 +10,7 @@
 #include <seepfail/common/run_directory.h>
 #include <seepfail/common/version.h>
 #include <seepfail/coupling/case_file.h>
+#include <seepfail/coupling/comparison.h>
 #include <seepfail/fem/benchmark.h>
 #include <seepfail/sph/benchmark.h>
 
@@ -267,6 +269,57 @@ namespace
       }
   }
 
+  /**
+   * `seepfail compare`: the FEM-only, full-domain SPH and staged analyses
+   * of a sheet-pile test, their failure heads and wall times against the
+   * experiment (coupling/comparison.h).
+   */
+  int
+  command_compare(coupling::ComparisonOptions options,
+                  const std::string          &ground,
+                  std::string                 output,
+                  const bool                  figures)
+  {
+    if (options.staged_case.empty())
+      options.staged_case =
+        cases_directory() / ("staged_sheet_pile_" + ground + ".prm");
+    if (options.sph_case.empty())
+      options.sph_case =
+        cases_directory() / ("sph_sheet_pile_" + ground + ".prm");
+    if (output.empty())
+      output = "results/compare_" + ground;
+    try
+      {
+        const auto r = coupling::run_comparison(
+          options,
+          output,
+          version_string,
+          std::cerr,
+          MPI_COMM_WORLD,
+          figures ? std::function<void(RunDirectory &)>(draw_figures)
+                  : std::function<void(RunDirectory &)>());
+        if (is_root(MPI_COMM_WORLD))
+          {
+            coupling::print_comparison(r, std::cout);
+            std::cout << "results in " << output
+                      << "/ (compare.csv, summary.json, one folder per run)\n";
+          }
+        return 0;
+      }
+    catch (const coupling::CaseError &e)
+      {
+        report_error(MPI_COMM_WORLD, coupling::message_of(e));
+        return exit_bad_input;
+      }
+    catch (const std::exception &e)
+      {
+        report_error(MPI_COMM_WORLD,
+                     coupling::message_of(e) + "\n(" + output +
+                       "/summary.json says status \"failed\")");
+        return exit_failed;
+      }
+  }
+
   /** `seepfail bench fem|sph`: the speed benchmarks (not tests). */
   int
   command_bench(const std::string                        &what,
@@ -386,6 +439,46 @@ main(int argc, char **argv)
   holding->add_option("-o,--output", holding_output, "output folder");
   holding->add_flag("--no-figures", no_figures, "do not draw PNG figures");
 
+  auto *compare = app.add_subcommand(
+    "compare",
+    "the sheet pile's FEM-only, full-domain SPH and staged analyses: failure "
+    "heads and wall times against the seed's experiment");
+  std::string                 compare_ground = "loose", compare_output;
+  coupling::ComparisonOptions compare_options;
+  compare
+    ->add_option("--ground",
+                 compare_ground,
+                 "loose (default) or dense: picks apps/cases/"
+                 "staged_sheet_pile_<ground>.prm and sph_sheet_pile_<ground>"
+                 ".prm")
+    ->check(CLI::IsMember({"loose", "dense"}));
+  compare->add_option("--staged",
+                      compare_options.staged_case,
+                      "the staged case (its FEM part is the FEM-only run)");
+  compare->add_option("--sph",
+                      compare_options.sph_case,
+                      "the full-domain SPH case (reservoir, failure monitor)");
+  compare
+    ->add_option("--heads",
+                 compare_options.heads,
+                 "full-domain SPH: held heads dH [m], ascending (default: "
+                 "from the staged first hand-off's head up in "
+                 "--head-step steps, until the ground fails)")
+    ->delimiter(',');
+  compare->add_option("--head-step",
+                      compare_options.head_step,
+                      "full-domain SPH: head step [m] (default 0.01)");
+  compare->add_option("--max-runs",
+                      compare_options.max_sph_runs,
+                      "full-domain SPH: held heads at most (default 8)");
+  compare->add_flag("--no-full-domain",
+                    compare_options.skip_full_domain,
+                    "skip the full-domain SPH (the slow part)");
+  compare->add_option("-o,--output",
+                      compare_output,
+                      "output folder (default results/compare_<ground>)");
+  compare->add_flag("--no-figures", no_figures, "do not draw PNG figures");
+
   auto *bench = app.add_subcommand(
     "bench",
     "speed benchmarks: 'fem' (sheet-pile tank over refinement "
@@ -475,6 +568,11 @@ main(int argc, char **argv)
     return command_check(case_file);
   if (*holding)
     return command_holding_tests(holding_output, !no_figures);
+  if (*compare)
+    return command_compare(compare_options,
+                           compare_ground,
+                           compare_output,
+                           !no_figures);
   if (*bench)
     {
       sph_options.run_3d = !only_2d;

@@ -9,6 +9,7 @@
 #include <deal.II/grid/grid_tools.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <map>
@@ -629,14 +630,14 @@ namespace seepfail::coupling
     s.phases    = c.phases;
     s.particles = sph::build_particles<2>(c);
 
-    // The state: pore water at rho_w g psi (FEM), free water hydrostatic
-    // below its level, the soil at the effective stress of the FEM pore
-    // pressure, sigma'_v = sigma_v - u with the total stress of the column
-    // (free water, saturated soil) above, sigma'_h = K0 sigma'_v (Jaky's
-    // K0 = 1 - sin phi); the layers at their boundary pressure.
+    // The state: pore water at rho_w g psi (FEM) or hydrostatic below each
+    // column's level (Initial pore pressure), free water hydrostatic below
+    // its level, the soil at the geostatic effective stress sigma'_v =
+    // gamma' (z_g - z), sigma'_h = K0 sigma'_v (Jaky's K0 = 1 - sin phi);
+    // the layers at their boundary pressure.  (sigma'_v = sigma_v - u from
+    // the FEM pore pressure gave sigma' = 0 in the prism at the critical
+    // head, where the SPH's seepage force then acts a second time.)
     auto        &ps = s.particles;
-    const double gamma_sat =
-      ((1.0 - n) * soil.specific_gravity + n) * rw * g_earth;
     const double K0 = 1.0 - std::sin(std::atan(sph.soil.tan_phi));
     const double gamma_b =
       (1.0 - n) * (soil.specific_gravity - 1.0) * rw * g_earth;
@@ -693,7 +694,6 @@ namespace seepfail::coupling
           }
         // Geostatic: the buoyant weight of the soil above, without the
         // seepage force (see the comment above).
-        (void)gamma_sat;
         const double sv    = std::max(0.0, gamma_b * (zg - z));
         ps.stress[i]       = -K0 * sv * sph::Tensor3::Identity();
         ps.stress[i](1, 1) = -sv;
@@ -750,5 +750,82 @@ namespace seepfail::coupling
       if (!in_wall[i])
         ms.free_water_mesh += rw * (level[i] - zg) * dp;
     return s;
+  }
+  std::vector<MappedCell>
+  map_back_to_mesh(const fem::RichardsProblem<2>              &problem,
+                   const sph::ParticleSet<2>                  &after,
+                   const int                                   soil_phase,
+                   const std::map<std::uint32_t, sph::Vec<2>> &x0,
+                   const double                                h,
+                   const sph::Box                             &R)
+  {
+    // Fields at the soil particles: n, ux, uz and sigma' (xx, zz, xz),
+    // compression positive (the SPH's stress is tension positive).
+    constexpr unsigned                        n_fields = 6;
+    std::vector<dealii::Point<2>>             pos;
+    std::array<std::vector<double>, n_fields> values;
+    std::vector<double>                       vol;
+    for (std::size_t i = 0; i < after.size(); ++i)
+      if (after.kind[i] == sph::ParticleKind::fluid &&
+          after.phase[i] == soil_phase)
+        {
+          pos.emplace_back(after.x[i][0], after.x[i][1]);
+          const auto        it = x0.find(after.id[i]);
+          const sph::Vec<2> d  = it == x0.end()
+                                   ? sph::Vec<2>::Zero()
+                                   : sph::Vec<2>(after.x[i] - it->second);
+          const auto       &S  = after.stress[i];
+          values[0].push_back(after.porosity[i]);
+          values[1].push_back(d[0]);
+          values[2].push_back(d[1]);
+          values[3].push_back(-S(0, 0));
+          values[4].push_back(-S(1, 1));
+          values[5].push_back(-S(0, 1));
+          vol.push_back(after.m[i] / after.rho[i]);
+        }
+    const auto                               &dh = problem.get_dof_handler();
+    std::array<std::vector<double>, n_fields> nodal;
+    std::vector<bool>                         covered;
+    for (unsigned f = 0; f < n_fields; ++f)
+      shepard_to_mesh<2>(pos,
+                         values[f],
+                         vol,
+                         h,
+                         problem.get_mapping(),
+                         dh,
+                         nodal[f],
+                         covered);
+    std::vector<MappedCell>                      cells;
+    std::vector<dealii::types::global_dof_index> dofs(
+      dh.get_fe().n_dofs_per_cell());
+    for (const auto &cell : dh.active_cell_iterators())
+      {
+        const auto c = cell->center();
+        if (c[0] < R.lower[0] || c[0] > R.upper[0] || c[1] < R.lower[1])
+          continue;
+        cell->get_dof_indices(dofs);
+        std::array<double, n_fields> sum{};
+        int                          k = 0;
+        for (const auto d : dofs)
+          if (covered[d])
+            {
+              for (unsigned f = 0; f < n_fields; ++f)
+                sum[f] += nodal[f][d];
+              ++k;
+            }
+        if (k == 0)
+          continue;
+        MappedCell m;
+        m.cell        = cell->active_cell_index();
+        m.material_id = cell->material_id();
+        m.porosity    = std::clamp(sum[0] / k, 0.05, 0.95);
+        m.ux          = sum[1] / k;
+        m.uz          = sum[2] / k;
+        m.stress_xx   = sum[3] / k;
+        m.stress_zz   = sum[4] / k;
+        m.stress_xz   = sum[5] / k;
+        cells.push_back(m);
+      }
+    return cells;
   }
 } // namespace seepfail::coupling

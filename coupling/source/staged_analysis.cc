@@ -13,6 +13,7 @@
 
 #include <omp.h>
 
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <fstream>
@@ -384,6 +385,7 @@ namespace seepfail::coupling
       problem.get_dof_handler().get_triangulation().n_active_cells();
     // Cell fields of the mapping back, shown in every VTU from the start.
     dealii::Vector<float> porosity(n_cells), disp_x(n_cells), disp_z(n_cells),
+      stress_xx(n_cells), stress_zz(n_cells), stress_xz(n_cells),
       k_factor(n_cells);
     for (const auto &cell : problem.get_dof_handler().active_cell_iterators())
       porosity[cell->active_cell_index()] =
@@ -392,6 +394,9 @@ namespace seepfail::coupling
     output.add_cell_field("sph_porosity", porosity);
     output.add_cell_field("sph_displacement_x", disp_x);
     output.add_cell_field("sph_displacement_z", disp_z);
+    output.add_cell_field("sph_effective_stress_xx", stress_xx);
+    output.add_cell_field("sph_effective_stress_zz", stress_zz);
+    output.add_cell_field("sph_effective_stress_xz", stress_xz);
     output.add_cell_field("conductivity_factor", k_factor);
 
     CsvTable table(run.file("staged_handoffs.csv"),
@@ -474,78 +479,29 @@ namespace seepfail::coupling
       run_sph(state, stem.str(), sph_case, staged, run, rec, after);
       sph_seconds += rec.sph_seconds;
 
-      // Particles -> mesh: Shepard-normalised porosity and displacement of
-      // the soil at the mesh nodes (particle_mesh_transfer.h), averaged per
-      // cell; the conductivity follows the void ratio (Kozeny-Carman).
-      std::vector<dealii::Point<2>> pos;
-      std::vector<double>           nv, ux, uz, vol;
-      for (std::size_t i = 0; i < after.size(); ++i)
-        if (after.kind[i] == sph::ParticleKind::fluid &&
-            after.phase[i] == soil_phase)
-          {
-            pos.emplace_back(after.x[i][0], after.x[i][1]);
-            nv.push_back(after.porosity[i]);
-            const auto        it = x0.find(after.id[i]);
-            const sph::Vec<2> d  = it == x0.end()
-                                     ? sph::Vec<2>::Zero()
-                                     : sph::Vec<2>(after.x[i] - it->second);
-            ux.push_back(d[0]);
-            uz.push_back(d[1]);
-            vol.push_back(after.m[i] / after.rho[i]);
-          }
-      const double        h   = sph_case.h_factor * sph_case.dp;
-      const auto         &dh_ = problem.get_dof_handler();
-      std::vector<double> n_nodal, ux_nodal, uz_nodal;
-      std::vector<bool>   covered;
-      shepard_to_mesh<2>(pos,
-                         nv,
-                         vol,
-                         h,
-                         problem.get_mapping(),
-                         dh_,
-                         n_nodal,
-                         covered);
-      shepard_to_mesh<2>(pos,
-                         ux,
-                         vol,
-                         h,
-                         problem.get_mapping(),
-                         dh_,
-                         ux_nodal,
-                         covered);
-      shepard_to_mesh<2>(pos,
-                         uz,
-                         vol,
-                         h,
-                         problem.get_mapping(),
-                         dh_,
-                         uz_nodal,
-                         covered);
+      // Particles -> mesh (map_back_to_mesh): porosity, displacement and
+      // effective stress per cell; the conductivity follows the void ratio
+      // (Kozeny-Carman).
       if (problem.conductivity_factor.empty())
         problem.conductivity_factor.assign(n_cells, 1.0);
-      std::vector<dealii::types::global_dof_index> dofs(
-        dh_.get_fe().n_dofs_per_cell());
       const auto &R = state.description.domain;
-      for (const auto &cell : dh_.active_cell_iterators())
+      for (const auto &m : map_back_to_mesh(problem,
+                                            after,
+                                            soil_phase,
+                                            x0,
+                                            sph_case.h_factor * sph_case.dp,
+                                            R))
         {
-          const auto c = cell->center();
-          if (c[0] < R.lower[0] || c[0] > R.upper[0] || c[1] < R.lower[1])
-            continue;
-          cell->get_dof_indices(dofs);
-          double sn = 0, sx = 0, sz = 0;
-          int    k = 0;
-          for (const auto d : dofs)
-            if (covered[d])
-              sn += n_nodal[d], sx += ux_nodal[d], sz += uz_nodal[d], ++k;
-          if (k == 0)
-            continue;
-          const auto  &soil = problem.soil(cell->material_id());
-          const double nc   = std::clamp(sn / k, 0.05, 0.95);
-          const auto   id   = cell->active_cell_index();
-          porosity[id]      = nc;
-          disp_x[id]        = sx / k;
-          disp_z[id]        = sz / k;
-          const double f = kozeny_carman_ratio(nc / (1 - nc), soil.void_ratio);
+          const auto &soil = problem.soil(m.material_id);
+          const auto  id   = m.cell;
+          porosity[id]     = m.porosity;
+          disp_x[id]       = m.ux;
+          disp_z[id]       = m.uz;
+          stress_xx[id]    = m.stress_xx;
+          stress_zz[id]    = m.stress_zz;
+          stress_xz[id]    = m.stress_xz;
+          const double f =
+            kozeny_carman_ratio(m.porosity / (1 - m.porosity), soil.void_ratio);
           problem.conductivity_factor[id] = f;
           k_factor[id]                    = f;
         }

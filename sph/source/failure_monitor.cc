@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <sstream>
 
 namespace seepfail::sph
@@ -60,8 +61,24 @@ namespace seepfail::sph
           b.reference_level +
           (b.pressure_at(s.time) - prm.background_pressure) / (b.density * g);
       }
-    double   tail = 0, up = 0, vy = 0, uplift = 0;
-    long     n = 0;
+    double tail = 0, up = 0, vy = 0, uplift = 0;
+    long   n = 0;
+    // Terzaghi's prism from the SPH's own fields: the excess head at its
+    // base and the buoyant unit weight of its soil.
+    const double z_base = d.prism.lower[dim - 1];
+    const double D      = d.prism.upper[dim - 1] - d.prism.lower[dim - 1];
+    double       rho_w  = 1000.0;
+    for (const auto &ph : solver.phases())
+      if (ph.model == PhaseModel::tait_water)
+        rho_w = ph.rho0;
+    double head_sum = 0, gamma_sum = 0;
+    long   n_head = 0, n_soil = 0;
+    auto   under_prism = [&](const Vec<dim> &x) {
+      for (int k = 0; k + 1 < dim; ++k)
+        if (x[k] < d.prism.lower[k] || x[k] > d.prism.upper[k])
+          return false;
+      return std::abs(x[dim - 1] - z_base) <= 0.6 * prm.dp;
+    };
     Vec<dim> tip;
     for (int k = 0; k < dim; ++k)
       tip[k] = d.tip[k];
@@ -81,6 +98,13 @@ namespace seepfail::sph
                 if (d.has_upstream_probe &&
                     inside<dim>(d.upstream_probe, p.x[i]))
                   up += 1;
+                if (under_prism(p.x[i]))
+                  {
+                    head_sum +=
+                      (p.p[i] - prm.background_pressure) / (rho_w * g) +
+                      p.x[i][dim - 1];
+                    ++n_head;
+                  }
               }
             continue;
           }
@@ -94,6 +118,8 @@ namespace seepfail::sph
             vy += p.v[i][dim - 1];
             uplift += p.x[i][dim - 1] - y0_of_id[id];
             ++n;
+            gamma_sum += (1.0 - p.porosity[i]) * (ph.rho0 - rho_w) * g;
+            ++n_soil;
           }
       }
     // Level = probe bottom + particle count x dp^dim / horizontal area.
@@ -109,6 +135,12 @@ namespace seepfail::sph
     if (d.has_upstream_probe)
       s.upstream_level = level(d.upstream_probe, up);
     s.head_difference = s.upstream_level - s.tailwater_level;
+    if (n_head > 0)
+      s.prism_base_excess_head = head_sum / n_head - s.tailwater_level;
+    s.prism_safety_factor =
+      s.prism_base_excess_head > 1e-6 && n_soil > 0
+        ? (gamma_sum / n_soil) * D / (rho_w * g * s.prism_base_excess_head)
+        : std::numeric_limits<double>::infinity();
     if (n > 0)
       {
         s.prism_velocity = vy / n;
@@ -129,7 +161,8 @@ namespace seepfail::sph
   {
     return "time_s,upstream_level_m,tailwater_level_m,delta_H_m,"
            "prism_velocity_m_per_s,prism_uplift_m,tip_speed_m_per_s,"
-           "max_soil_speed_m_per_s";
+           "max_soil_speed_m_per_s,prism_base_excess_head_m,"
+           "prism_safety_factor";
   }
 
   template <int dim>
@@ -140,7 +173,8 @@ namespace seepfail::sph
     o.precision(8);
     o << s.time << ',' << s.upstream_level << ',' << s.tailwater_level << ','
       << s.head_difference << ',' << s.prism_velocity << ',' << s.prism_uplift
-      << ',' << s.tip_speed << ',' << s.max_soil_speed;
+      << ',' << s.tip_speed << ',' << s.max_soil_speed << ','
+      << s.prism_base_excess_head << ',' << s.prism_safety_factor;
     return o.str();
   }
 

@@ -65,7 +65,7 @@ TEST(SeepfailCommand, HelpListsSubcommands)
 {
   const auto r = seepfail("--help");
   EXPECT_EQ(r.exit_code, 0);
-  for (const char *sub : {"run", "check", "params"})
+  for (const char *sub : {"run", "check", "params", "compare", "bench"})
     EXPECT_TRUE(contains(r.output, sub)) << sub;
 }
 
@@ -136,6 +136,35 @@ TEST(SeepfailCommand, UnknownSubcommandIsBadInput)
 {
   const auto r = seepfail("frobnicate");
   EXPECT_EQ(r.exit_code, 2);
+}
+
+// `seepfail compare` checks its cases and options before it runs anything.
+TEST(SeepfailCommand, CompareRefusesWrongCasesAndOptionsAndWritesNothing)
+{
+  const fs::path out = fs::temp_directory_path() /
+                       ("seepfail_cmd_compare_" + std::to_string(::getpid()));
+  fs::remove_all(out);
+  const std::string cases = std::string(SEEPFAIL_SOURCE_DIR) + "/apps/cases/";
+  // the staged case where the full-domain SPH case belongs
+  auto r = seepfail("compare --sph " + cases +
+                    "staged_sheet_pile_loose.prm -o " + out.string());
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_TRUE(contains(r.output, "staged_sheet_pile_loose.prm")) << r.output;
+  EXPECT_TRUE(contains(r.output, "Analysis = sph")) << r.output;
+  // an SPH case without a failure monitor has no reservoir to hold
+  r =
+    seepfail("compare --sph " + cases + "sph_dam_break.prm -o " + out.string());
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_TRUE(contains(r.output, "sph_dam_break.prm")) << r.output;
+  EXPECT_TRUE(contains(r.output, "Upstream probe")) << r.output;
+  // held heads out of order
+  r = seepfail("compare --heads 0.15,0.14 -o " + out.string());
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_TRUE(contains(r.output, "ascending (entry 2)")) << r.output;
+  r = seepfail("compare --ground medium -o " + out.string());
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_TRUE(contains(r.output, "loose")) << r.output;
+  EXPECT_FALSE(fs::exists(out));
 }
 
 TEST(SeepfailCommand, HoldingTestsPrintTheSeedTableAndWriteCsv)

@@ -3,6 +3,7 @@
 // Kozeny-Carman map back, and the staged sheet-pile run against the seed's
 // experiment and the full-domain SPH (issue: staged seepage-to-failure).
 #include <seepfail/coupling/case_file.h>
+#include <seepfail/coupling/comparison.h>
 #include <seepfail/coupling/staged_analysis.h>
 #include <seepfail/fem/richards_problem.h>
 
@@ -12,6 +13,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <map>
 #include <regex>
 #include <sstream>
 
@@ -183,6 +185,83 @@ TEST(StagedHandOff, SeedsTheRegionWithItsMassTheFemPorePressureAndHeads)
   EXPECT_GE(checked, 10u);
 }
 
+// Particles -> mesh on the seeded state: the region's particles as they are
+// handed off mapped straight back.  The soil's porosity is uniform (Shepard's
+// normalised sum returns a constant exactly), its displacement zero, and its
+// effective stress the geostatic state of the seeding, sigma'_v = gamma' d
+// and sigma'_h = K0 sigma'_v with K0 = 1 - sin phi (Jaky), no shear.
+// Loose Toyoura sand of the case: e = 0.97 - 0.14 (0.97 - 0.60) = 0.9182,
+// n = e / (1 + e) = 0.4787, gamma' = (1 - n)(G_s - 1) rho_w g = 8438 N/m^3;
+// tan phi = 0.5: K0 = 1 - sin(atan 0.5) = 0.5528.
+TEST(StagedHandOff, MapsPorosityDisplacementAndStressBackToTheMesh)
+{
+  const auto c = staged_case();
+  SteadyTank tank(c, 0.13);
+  auto       staged = c.staged();
+  staged.cut_faces  = "any";
+  coupling::HandOffRegion r;
+  ASSERT_TRUE(
+    coupling::find_hand_off_region(tank.problem, tank.p, staged, 0.93, r));
+  const auto s =
+    coupling::seed_hand_off(tank.problem, tank.p, c.sph(), staged, r);
+  int soil_phase = -1;
+  for (std::size_t k = 0; k < s.phases.size(); ++k)
+    if (s.phases[k].is_soil())
+      soil_phase = static_cast<int>(k);
+  ASSERT_GE(soil_phase, 0);
+  std::map<std::uint32_t, sph::Vec<2>> x0;
+  const auto                          &ps = s.particles;
+  for (std::size_t i = 0; i < ps.size(); ++i)
+    if (ps.kind[i] == sph::ParticleKind::fluid && ps.phase[i] == soil_phase)
+      x0[ps.id[i]] = ps.x[i];
+  const double dp      = c.sph().dp;
+  const double h       = c.sph().h_factor * dp;
+  const auto   cells   = coupling::map_back_to_mesh(tank.problem,
+                                                ps,
+                                                soil_phase,
+                                                x0,
+                                                h,
+                                                s.description.domain);
+  const double e       = 0.97 - 0.14 * (0.97 - 0.60);
+  const double n       = e / (1 + e);
+  const double gamma   = (1 - n) * (2.65 - 1) * 1000 * 9.81;
+  const double K0      = 1 - std::sin(std::atan(0.5));
+  const auto  &R       = s.description.domain;
+  unsigned     inner   = 0;
+  double       worst_v = 0, worst_h = 0;
+  ASSERT_GT(cells.size(), 50u);
+  for (const auto &m : cells)
+    {
+      EXPECT_NEAR(m.porosity, n, 1e-9);
+      EXPECT_EQ(m.ux, 0.0);
+      EXPECT_EQ(m.uz, 0.0);
+      EXPECT_NEAR(m.stress_xz, 0.0, 1e-9);
+      // Away from the ground, the region's sides and bottom and the pile's
+      // slit (a kernel support and a lattice row more), where the
+      // particles' neighbourhood is complete.
+      dealii::Point<2> centre;
+      for (const auto &cell :
+           tank.problem.get_dof_handler().active_cell_iterators())
+        if (cell->active_cell_index() == m.cell)
+          centre = cell->center();
+      const double x = centre[0], z = centre[1], margin = 2 * h + dp;
+      const bool near_pile = std::abs(x) < 0.02 + margin && z > -0.05 - margin;
+      if (z > -margin || z < R.lower[1] + margin || x < R.lower[0] + margin ||
+          x > R.upper[0] - margin || near_pile)
+        continue;
+      const double sv = gamma * -z;
+      worst_v         = std::max(worst_v, std::abs(m.stress_zz - sv) / sv);
+      worst_h = std::max(worst_h, std::abs(m.stress_xx - K0 * sv) / (K0 * sv));
+      ++inner;
+    }
+  EXPECT_GT(inner, 20u);
+  EXPECT_LT(worst_v, 0.02);
+  EXPECT_LT(worst_h, 0.02);
+  std::cout << cells.size() << " cells mapped back, " << inner
+            << " inner: worst sigma'_v " << 100 * worst_v << " %, sigma'_h "
+            << 100 * worst_h << " % off the geostatic state\n";
+}
+
 // The staged analysis of the seed's sheet-pile test, loose sand (apps/cases/
 // staged_sheet_pile_loose.prm; its header says how it is set up).  Seed P1
 // Table 2.1.1: dH_cr = 142 mm.  The full-domain SPH of the same tank at the
@@ -250,4 +329,30 @@ TEST(StagedCaseFile, BadStagedEntriesAreNamed)
   EXPECT_NE(m.find("Staged/Wall boxes"), std::string::npos) << m;
   m = error("set Criterion               = prism", "set Criterion = sometimes");
   EXPECT_NE(m.find("Criterion"), std::string::npos) << m;
+}
+
+// `seepfail compare` holds the full-domain SPH's reservoir at tailwater + dH:
+// the water box above the ground over the upstream probe.
+TEST(Comparison, HoldsTheFullDomainReservoirAtTheHead)
+{
+  auto d = coupling::Case(cases / "sph_sheet_pile_loose.prm").sph();
+  coupling::hold_reservoir_at(d, 0.15);
+  unsigned n = 0;
+  for (const auto &f : d.fills)
+    if (f.phase == "water" && f.box.lower[1] >= 0 && f.box.upper[0] < 0)
+      {
+        EXPECT_NEAR(f.box.upper[1], 0.03 + 0.15, 1e-12);
+        ++n;
+      }
+  EXPECT_EQ(n, 1u);
+  // the tailwater box is left as it is
+  for (const auto &f : d.fills)
+    if (f.phase == "water" && f.box.lower[0] > 0 && f.box.lower[1] >= 0)
+      {
+        EXPECT_NEAR(f.box.upper[1], 0.03, 1e-12);
+      }
+  EXPECT_THROW(coupling::hold_reservoir_at(d, 0.5), std::invalid_argument);
+  EXPECT_THROW(coupling::hold_reservoir_at(d, -0.01), std::invalid_argument);
+  auto dam = coupling::Case(cases / "sph_dam_break.prm").sph();
+  EXPECT_THROW(coupling::hold_reservoir_at(dam, 0.1), std::invalid_argument);
 }

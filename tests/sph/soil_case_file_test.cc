@@ -299,10 +299,16 @@ TEST(SoilCaseFile, SoilDragFactorsAndThePoreWaterFilter)
 {
   const seepfail::coupling::Case column(write_case("drag.prm", column_case()));
   for (const auto &p : column.sph().phases)
-    if (p.model == PhaseModel::tait_water)
-      EXPECT_EQ(p.soil_drag_factor, 1.0);
-    else if (p.model == PhaseModel::ideal_gas)
-      EXPECT_EQ(p.soil_drag_factor, 0.0);
+    {
+      if (p.model == PhaseModel::tait_water)
+        {
+          EXPECT_EQ(p.soil_drag_factor, 1.0);
+        }
+      else if (p.model == PhaseModel::ideal_gas)
+        {
+          EXPECT_EQ(p.soil_drag_factor, 0.0);
+        }
+    }
   EXPECT_EQ(column.sph().numerics.pore_water_filter_interval, 0u);
 
   const seepfail::coupling::Case bubbles(

@@ -25,6 +25,8 @@
 #include <deal.II/base/mpi.h>
 #include <deal.II/base/parameter_handler.h>
 
+#include <cstdint>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -155,6 +157,33 @@ namespace seepfail::coupling
                 const sph::CaseDescription    &sph,
                 const StagedParameters        &staged,
                 const HandOffRegion           &region);
+
+  /** One mesh cell's soil state mapped back from the particles. */
+  struct MappedCell
+  {
+    unsigned int cell        = 0; ///< active_cell_index
+    unsigned int material_id = 0; ///< its soil
+    double       porosity    = 0; ///< [-]
+    double       ux = 0, uz = 0;  ///< displacement since the hand-off [m]
+    /** Effective stress, compression positive (geotechnical sign) [Pa]. */
+    double stress_xx = 0, stress_zz = 0, stress_xz = 0;
+  };
+
+  /**
+   * Particles -> mesh: the soil particles' porosity, displacement (from
+   * @p x0, their positions by id at the hand-off) and effective stress
+   * interpolated to the mesh nodes by Shepard's normalised kernel sum
+   * (support @p h, shepard_to_mesh()), averaged over each cell's covered
+   * nodes, for the cells whose centre lies in @p region (above its bottom,
+   * between its sides).  The porosity is clamped to [0.05, 0.95].
+   */
+  std::vector<MappedCell>
+  map_back_to_mesh(const fem::RichardsProblem<2>              &problem,
+                   const sph::ParticleSet<2>                  &particles,
+                   int                                         soil_phase,
+                   const std::map<std::uint32_t, sph::Vec<2>> &x0,
+                   double                                      h,
+                   const sph::Box                             &region);
 
   /**
    * @brief Kozeny-Carman ratio k(e)/k(e0) = [e^3/(1+e)] / [e0^3/(1+e0)]

@@ -26,6 +26,13 @@ namespace seepfail::sph
     double prism_uplift    = 0; ///< mean upward soil displacement, prism [m]
     double tip_speed       = 0; ///< largest soil speed near the pile tip [m/s]
     double max_soil_speed  = 0; ///< largest soil speed anywhere [m/s]
+    /** Mean excess head h_a over the tailwater at the prism's base (the
+     *  pore water within 0.6 dp of z = -D under the prism) [m]. */
+    double prism_base_excess_head = 0;
+    /** Terzaghi's FS = gamma' D / (gamma_w h_a) of the prism, with
+     *  gamma' = (1 - n)(rho_s - rho_w) g of its soil now (Terzaghi 1943;
+     *  the FEM's plain prism FS) [-]; infinity where h_a <= 0. */
+    double prism_safety_factor = 0;
   };
 
   /**
