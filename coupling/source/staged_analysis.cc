@@ -153,8 +153,14 @@ namespace seepfail::coupling
                       "through the pressure boundaries of the cut faces "
                       "within the seepage diffusion time), or fem (rho_w g "
                       "psi of the FEM at each particle)");
+    // 0.02 s: in the full-domain SPH of the loose sheet pile the heads at
+    // the place of the cut face (x = -0.1 m, 130 mm) fall from the
+    // hydrostatic start to within 1-4 mm of the FEM's steady heads by 0.1 s.
+    // A 0.2 s ramp held the face near the reservoir head, loaded the prism
+    // early (0.74 mm uplift at 0.1 s against the full domain's 0.23 mm)
+    // and failed the ground at 140 mm at 0.18 s (full domain: stands 0.8 s).
     prm.declare_entry("Ramp time",
-                      "0.2",
+                      "0.02",
                       Double(0),
                       "With Initial pore pressure = hydrostatic: SPH time "
                       "over which the heads of the cut faces go linearly "

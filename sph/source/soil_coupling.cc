@@ -355,8 +355,18 @@ namespace seepfail::sph
     const double      h0  = prm.h_factor * prm.dp;
     const std::size_t cap = nbr_cap;
     thread_scratch.resize(n);
-    double    *rho_new      = thread_scratch.data();
-    const auto true_density = [&](const std::size_t j) {
+    double *rho_new = thread_scratch.data();
+    // The layers of a pressure boundary that feeds the soil (pore fraction
+    // below 1: a cut face of a staged region) take part as data, with the
+    // true density of their prescribed pressure: the fitted field then
+    // meets the boundary's.  Without them the pore water next to a cut face
+    // built up a head above the face's (+13 mm at 0.2 s, +21 mm at 0.8 s
+    // at 130 mm in the loose staged sheet pile) that loaded the region
+    // beyond the FEM's heads.
+    const double pb           = prm.background_pressure;
+    const auto   true_density = [&](const std::size_t j) {
+      if (ps.kind[j] == ParticleKind::pressure)
+        return phase_table[ps.phase[j]].density(ps.p[j], pb);
       return ps.rho[j] / ps.porosity[j];
     };
 #pragma omp parallel for schedule(static) if (n > parallel_threshold)
@@ -369,7 +379,10 @@ namespace seepfail::sph
           continue;
         const auto phase_i = ps.phase[i];
         const auto water   = [&](const std::uint32_t j) {
-          return ps.kind[j] == ParticleKind::fluid && ps.phase[j] == phase_i;
+          return ps.phase[j] == phase_i &&
+                 (ps.kind[j] == ParticleKind::fluid ||
+                  (ps.kind[j] == ParticleKind::pressure &&
+                   ps.porosity[j] < 1.0));
         };
         const double t = linear_mls_fit<dim, double>(ps,
                                                      i,

@@ -70,7 +70,7 @@ namespace seepfail::coupling
     std::string initial_pore_pressure = "hydrostatic";
     /** With the hydrostatic start: time over which the cut faces' heads go
      *  from hydrostatic to the FEM's [s]. */
-    double ramp_time = 0.2;
+    double ramp_time = 0.02;
     /** "inflow only": a face of the region across which the FEM seepage
      *  leaves is moved out to the mesh boundary; "any": every face may cut
      *  the ground. */
