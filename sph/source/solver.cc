@@ -309,8 +309,12 @@ namespace seepfail::sph
             const double sgn = b.inflow_normal[axis];
             if (fluid)
               {
-                // Fluid pushed back into the layer joins it (outflow).
-                if (beyond < 0 && beyond >= -thickness)
+                // Fluid of the layer's phase pushed back into the layer
+                // joins it (outflow).  Another phase does not: a soil
+                // particle there would come out again as the layer's water
+                // with a soil particle's mass.
+                if (ps.phase[i] == b.phase && beyond < 0 &&
+                    beyond >= -thickness)
                   {
                     ps.kind[i] = ParticleKind::pressure;
                     ps.v[i].setZero();

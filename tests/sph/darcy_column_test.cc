@@ -61,8 +61,10 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <functional>
 #include <iostream>
 #include <limits>
+#include <tuple>
 #include <vector>
 
 using namespace seepfail::sph;
@@ -80,7 +82,21 @@ namespace
     double        max_soil_v  = 0; ///< max soil speed at the end [m/s]
     double        wall_s      = 0; ///< wall time of the run [s]
     unsigned long steps       = 0;
+    std::size_t   soil_before = 0, soil_after = 0;           ///< soil particles
+    double        soil_mass_before = 0, soil_mass_after = 0; ///< [kg/m]
   };
+
+  /** Soil particles (fluid kind, phase 1) of @p p and their mass. */
+  std::pair<std::size_t, double>
+  soil_count(const ParticleSet<2> &p)
+  {
+    std::size_t n = 0;
+    double      m = 0;
+    for (std::size_t a = 0; a < p.size(); ++a)
+      if (p.kind[a] == ParticleKind::fluid && p.phase[a] == 1)
+        ++n, m += p.m[a];
+    return {n, m};
+  }
 
   constexpr double rho_w = 1000.0;
   constexpr double g     = standard_gravity; // the drag's g (drag.h)
@@ -90,7 +106,8 @@ namespace
   DarcyResult
   run_darcy_column(const double k,
                    const double t_end,
-                   const double kc_porosity = -1.0)
+                   const double kc_porosity                          = -1.0,
+                   const std::function<void(ParticleSet<2> &)> &edit = {})
   {
     const double    L = 0.1, H = 0.1, i_grad = 0.5, p_top = 500.0;
     CaseDescription c;
@@ -157,9 +174,12 @@ namespace
           }
       }
 
-    const auto  t0 = std::chrono::steady_clock::now();
-    Solver<2>   s(prm, c.phases, ps);
+    if (edit)
+      edit(ps);
     DarcyResult r;
+    std::tie(r.soil_before, r.soil_mass_before) = soil_count(ps);
+    const auto t0 = std::chrono::steady_clock::now();
+    Solver<2>  s(prm, c.phases, ps);
     r.q_darcy              = k_column * i_grad;
     double       q_sum     = 0;
     long         n_samples = 0;
@@ -203,10 +223,11 @@ namespace
     r.wall_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0)
         .count();
-    r.q_measured  = q_sum / n_samples;
-    r.dt          = s.time_step();
-    r.dt_acoustic = acoustic_limit(s);
-    r.steps       = s.n_steps();
+    r.q_measured                              = q_sum / n_samples;
+    r.dt                                      = s.time_step();
+    r.dt_acoustic                             = acoustic_limit(s);
+    r.steps                                   = s.n_steps();
+    std::tie(r.soil_after, r.soil_mass_after) = soil_count(s.particles());
     for (std::size_t a = 0; a < s.particles().size(); ++a)
       if (s.particles().kind[a] == ParticleKind::fluid &&
           s.particles().phase[a] == 1)
@@ -292,4 +313,36 @@ TEST(DarcyColumn, TimeStepIsTheAcousticLimitForEveryPermeability)
       EXPECT_LT(r.max_dt_gap, 1e-12) << "k = " << k;
       EXPECT_NEAR(r.dt, r.dt_acoustic, 1e-12 * r.dt_acoustic) << "k = " << k;
     }
+}
+
+// A soil particle inside an open pressure layer stays soil: only the
+// layer's own phase pushed back into it joins the layer (solver.cc,
+// open_boundaries).  Before, a soil particle that reached the bottom layer
+// became a layer particle and would have come out again as water with a
+// soil particle's mass, silently.  Now it stays soil, outside the fluid
+// domain, and the run stops with the solver's message naming it (the
+// domain check after the drift).  Here one soil particle of the bottom row
+// starts half a spacing inside the bottom layer.
+TEST(DarcyColumn, SoilInsideAnOpenLayerStaysSoilAndStopsTheRun)
+{
+  std::string message;
+  try
+    {
+      run_darcy_column(1e-4, 0.002, -1.0, [](ParticleSet<2> &ps) {
+        for (std::size_t a = 0; a < ps.size(); ++a)
+          if (ps.kind[a] == ParticleKind::fluid && ps.phase[a] == 1 &&
+              ps.x[a][1] < 0.005 && ps.x[a][0] > 0.05)
+            {
+              ps.x[a][1] = -0.0025;
+              ps.x[a][0] += 0.00125; // off the layer particle's site
+              return;
+            }
+      });
+    }
+  catch (const std::exception &e)
+    {
+      message = e.what();
+    }
+  EXPECT_NE(message.find("left the domain"), std::string::npos) << message;
+  EXPECT_NE(message.find("phase soil"), std::string::npos) << message;
 }
