@@ -144,6 +144,9 @@ namespace seepfail::coupling
                  const std::function<void(RunDirectory &)> &figures)
   {
     // Everything is read and checked before the output folder is touched.
+    if (dealii::Utilities::MPI::n_mpi_processes(communicator) != 1)
+      throw CaseError("compare runs the SPH on one MPI process; start it "
+                      "without mpirun");
     const Case staged(options.staged_case);
     if (staged.analysis().kind != AnalysisKind::staged)
       throw CaseError(options.staged_case.string() +
@@ -291,10 +294,6 @@ namespace seepfail::coupling
                     << millimetres(dH) << " mm ..." << std::endl;
                 double         wall = 0;
                 nlohmann::json r;
-                if (dealii::Utilities::MPI::n_mpi_processes(communicator) != 1)
-                  throw std::runtime_error(
-                    "the SPH solver runs on one MPI process; start compare "
-                    "without mpirun");
                 r = run_sub_case(*full,
                                  dir,
                                  version,

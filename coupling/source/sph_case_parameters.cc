@@ -8,6 +8,7 @@
 #include <cctype>
 #include <sstream>
 #include <stdexcept>
+#include <tuple>
 
 namespace seepfail::coupling
 {
@@ -286,7 +287,10 @@ namespace seepfail::coupling
                       "domain; water enters through that face (the layer "
                       "moves with the inflow and refills itself) unless the "
                       "item ends with '; closed'.  Options after the table, "
-                      "each after a ';': 'closed'; 'soil' (the layer feeds "
+                      "each after a ';': 'closed'; 'outflow' (an outlet: "
+                      "the fluid may also leave through the face, and layer "
+                      "particles carried past the layer's far side are "
+                      "removed); 'soil' (the layer feeds "
                       "the soil: its pore fraction is the soil's n0); "
                       "'inflow -y' (a layer inside the domain, e.g. a "
                       "reservoir on a ground surface, lets water in along "
@@ -487,6 +491,35 @@ namespace seepfail::coupling
                       "[s].");
     prm.leave_subsection();
 
+    prm.enter_subsection("Crest monitor");
+    prm.declare_entry("Enable",
+                      "false",
+                      Bool(),
+                      "Watch the crest of a dike: the soil surface over its "
+                      "footprint, column by column, each output "
+                      "(sph_crest_monitor.csv); the last is the residual "
+                      "height against overflow of the seed's dike "
+                      "experiments (P2 2.2, P4 Table 3.2.1; results "
+                      "sph_residual_crest_height_m, "
+                      "sph_crest_height_initial_m in summary.json).");
+    prm.declare_entry("Ground level",
+                      "0",
+                      Double(),
+                      "Height of the foundation's surface, from which the "
+                      "crest height is measured [m].");
+    prm.declare_entry("Footprint",
+                      "0,1",
+                      Anything(),
+                      "Horizontal range 'x0, x1' of the dike's base: the "
+                      "columns in which the remaining soil is measured "
+                      "[m].");
+    prm.declare_entry("Crest",
+                      "0,1",
+                      Anything(),
+                      "Horizontal range 'x0, x1' of the crest: the mean "
+                      "crest height over it [m].");
+    prm.leave_subsection();
+
     prm.enter_subsection("Output");
     prm.declare_entry("Output interval",
                       "0.01",
@@ -617,7 +650,8 @@ namespace seepfail::coupling
           bad("Pressure boundaries",
               item,
               "expected 'phase: lower ; upper ; z_ref ; t0:p0, t1:p1, ...' "
-              "and optionally '; closed', '; soil', '; inflow -y'");
+              "and optionally '; closed', '; outflow', '; soil', "
+              "'; inflow -y'");
         sph::PressureBoundaryDescription b;
         b.phase  = phase;
         b.inflow = true;
@@ -625,6 +659,8 @@ namespace seepfail::coupling
           {
             if (c[o] == "closed")
               b.inflow = false;
+            else if (c[o] == "outflow")
+              b.outflow = true;
             else if (c[o] == "soil")
               {
                 b.feeds_soil = true;
@@ -650,7 +686,7 @@ namespace seepfail::coupling
               bad("Pressure boundaries",
                   item,
                   "unknown option '" + c[o] +
-                    "' (allowed: closed, soil, inflow "
+                    "' (allowed: closed, outflow, soil, inflow "
                     "+x|-x|+y|-y|+z|-z)");
           }
         b.box = box("Pressure boundaries", c[0] + ";" + c[1], d.dim);
@@ -731,6 +767,29 @@ namespace seepfail::coupling
             m.has_upstream_probe = true;
           }
       }
+    prm.leave_subsection();
+
+    prm.enter_subsection("Crest monitor");
+    {
+      auto &m   = d.crest_monitor;
+      m.enabled = prm.get_bool("Enable");
+      if (m.enabled)
+        {
+          m.ground_level   = prm.get_double("Ground level");
+          const auto range = [&](const std::string &entry) {
+            const auto parts = split(prm.get(entry), ',');
+            if (parts.size() != 2)
+              bad("Crest monitor/" + entry,
+                  prm.get(entry),
+                  "expected two x values 'x0, x1' [m]");
+            return std::pair<double, double>{
+              number("Crest monitor/" + entry, parts[0]),
+              number("Crest monitor/" + entry, parts[1])};
+          };
+          std::tie(m.footprint_lower, m.footprint_upper) = range("Footprint");
+          std::tie(m.crest_lower, m.crest_upper)         = range("Crest");
+        }
+    }
     prm.leave_subsection();
 
     prm.enter_subsection("Output");

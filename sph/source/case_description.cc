@@ -1,6 +1,7 @@
 // Validation and the standalone run of an SPH case.
 #include <seepfail/common/progress.h>
 #include <seepfail/sph/case_description.h>
+#include <seepfail/sph/crest_monitor.h>
 #include <seepfail/sph/failure_monitor.h>
 #include <seepfail/sph/geometry.h>
 #include <seepfail/sph/output.h>
@@ -10,6 +11,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <iostream>
 #include <memory>
@@ -149,6 +151,10 @@ namespace seepfail::sph
               "a layer marked 'soil' needs a soil fill (phase soil)");
         if (!(b.porosity > 0 && b.porosity <= 1))
           bad("Pressure boundaries", "porosity must lie in (0, 1]");
+        if (b.outflow && !b.inflow)
+          bad("Pressure boundaries",
+              "a closed layer cannot be an outlet ('closed' and 'outflow' "
+              "exclude each other)");
         int nonzero = 0;
         for (unsigned d = 0; d < 3; ++d)
           if (b.inflow_direction[d] != 0)
@@ -180,6 +186,29 @@ namespace seepfail::sph
           bad("Failure monitor/Tip radius", "must be positive [m]");
         if (!(m.stop_after >= 0))
           bad("Failure monitor/Stop after failure", "must not be negative");
+      }
+    if (c.crest_monitor.enabled)
+      {
+        const auto &m = c.crest_monitor;
+        if (!(m.footprint_upper > m.footprint_lower) ||
+            m.footprint_lower < c.domain.lower[0] ||
+            m.footprint_upper > c.domain.upper[0])
+          bad("Crest monitor/Footprint",
+              "must be 'x0, x1' with x0 < x1 inside the domain's x range [" +
+                std::to_string(c.domain.lower[0]) + ", " +
+                std::to_string(c.domain.upper[0]) + "]");
+        if (!(m.crest_upper >= m.crest_lower) ||
+            m.crest_lower < m.footprint_lower ||
+            m.crest_upper > m.footprint_upper)
+          bad("Crest monitor/Crest",
+              "must be 'x0, x1' with x0 <= x1 inside the footprint");
+        if (m.ground_level < c.domain.lower[c.dim - 1] ||
+            m.ground_level > c.domain.upper[c.dim - 1])
+          bad("Crest monitor/Ground level", "must lie inside the domain");
+        if (!std::any_of(c.phases.begin(), c.phases.end(), [](const auto &ph) {
+              return ph.is_soil();
+            }))
+          bad("Crest monitor/Enable", "the crest monitor needs a soil fill");
       }
     for (const auto &r : c.rainfalls)
       {
@@ -265,6 +294,29 @@ namespace seepfail::sph
                        "mean upward velocity and uplift of the soil prism "
                        "next to the pile, soil speed at the pile tip");
         }
+      // Crest watch (dike cases): a row per output; the last is the
+      // residual height.
+      std::unique_ptr<CrestMonitor<dim>> crest;
+      std::ofstream                      crest_csv;
+      unsigned int                       crest_profiles = 0;
+      if (c.crest_monitor.enabled)
+        {
+          crest = std::make_unique<CrestMonitor<dim>>(c.crest_monitor, solver);
+          crest_csv.open(run.file("sph_crest_monitor.csv"));
+          crest_csv << CrestMonitor<dim>::csv_header() << "\n";
+          run.add_file("sph_crest_monitor.csv",
+                       "time series: highest soil surface over the dike's "
+                       "footprint, mean crest height, fraction of the "
+                       "dike's soil left in the footprint");
+          run.set_result("sph_crest_height_initial_m",
+                         crest->initial().highest);
+        }
+      auto record_crest = [&](const CrestSample &s) {
+        run.set_result("sph_residual_crest_height_m", s.highest);
+        run.set_result("sph_residual_crest_mean_height_m", s.crest_mean);
+        run.set_result("sph_dike_soil_fraction", s.soil_fraction);
+        run.set_result("sph_crest_time_s", s.time);
+      };
       auto record_failure = [&]() {
         if (!monitor)
           return;
@@ -284,6 +336,27 @@ namespace seepfail::sph
         if (c.write_snapshots)
           snapshots.write(solver);
         table.add(solver.diagnostics());
+        if (crest)
+          {
+            const auto s = crest->evaluate(solver);
+            crest_csv << CrestMonitor<dim>::csv_row(s) << "\n" << std::flush;
+            record_crest(s);
+            // The surface profile of this output (the report draws them).
+            char name[64];
+            std::snprintf(name,
+                          sizeof name,
+                          "sph_crest_profile_%04u.csv",
+                          crest_profiles++);
+            std::ofstream prof(run.file(name));
+            prof.precision(9);
+            prof << "# soil surface above the ground at time_s = " << s.time
+                 << "\nx_m,soil_surface_m\n";
+            const auto   surface = crest->profile(solver);
+            const double x0      = c.crest_monitor.footprint_lower;
+            for (std::size_t k = 0; k < surface.size(); ++k)
+              prof << x0 + (k + 0.5) * c.dp << "," << surface[k] << "\n";
+            run.add_file(name, "soil surface of the dike over its footprint");
+          }
         if (monitor)
           {
             const bool before = monitor->failed();

@@ -353,6 +353,38 @@ namespace seepfail::sph
 
   template <int dim>
   void
+  Solver<dim>::check_layer_packing()
+  {
+    const auto              &bs = prm.pressure_boundaries;
+    std::vector<std::size_t> count(bs.size(), 0);
+    for (std::size_t i = 0; i < ps.size(); ++i)
+      if (ps.kind[i] == ParticleKind::pressure)
+        for (std::size_t k = 0; k < bs.size(); ++k)
+          if ((ps.x[i].array() >= bs[k].lower.array()).all() &&
+              (ps.x[i].array() <= bs[k].upper.array()).all())
+            {
+              ++count[k];
+              break;
+            }
+    if (layer_count0.empty())
+      {
+        layer_count0 = count;
+        return;
+      }
+    for (std::size_t k = 0; k < bs.size(); ++k)
+      if (bs[k].inflow_normal.squaredNorm() > 0 && !bs[k].outflow &&
+          count[k] > 2 * layer_count0[k] + 8)
+        fail("the open layer of pressure boundary " + std::to_string(k) +
+               " (0-based) holds " + std::to_string(count[k]) + " particles, " +
+               std::to_string(layer_count0[k]) +
+               " at the start: fluid flowing back into an inflow-only layer "
+               "joins it and packs it; end the boundary's item with "
+               "'; outflow' to let the fluid leave through it",
+             ps.size());
+  }
+
+  template <int dim>
+  void
   Solver<dim>::update_pressure()
   {
     const std::size_t n     = ps.size();
@@ -989,6 +1021,8 @@ namespace seepfail::sph
     t += step_dt;
     ++steps;
     open_boundaries();
+    if (!prm.pressure_boundaries.empty() && steps % 100 == 0)
+      check_layer_packing();
     if (!prm.rainfalls.empty())
       rainfall(step_dt);
     n = ps.size();

@@ -39,3 +39,7 @@ seepfail_add_test(test_sph_rainfall LABEL validation
   SOURCES rainfall_test.cc LIBRARIES seepfail_coupling)
 seepfail_add_test(test_sph_capillary LABEL validation THREADS 2
   SOURCES capillary_rise_test.cc LIBRARIES seepfail_sph)
+seepfail_add_test(test_sph_crest_monitor LABEL unit
+  SOURCES crest_monitor_test.cc LIBRARIES seepfail_sph)
+seepfail_add_test(test_sph_dike_overflow LABEL validation THREADS 2
+  SOURCES dike_overflow_test.cc LIBRARIES seepfail_coupling)

@@ -153,12 +153,11 @@ TEST(RunCase, ThreeDimensionalDamBreakSmokeTest)
 
 namespace
 {
-  /** Water column on an open pressure boundary that carries p(t). */
-  double
-  mean_vertical_speed_on_pressure_boundary(double  p_bottom,
-                                           double  t_end,
-                                           bool    inflow       = false,
-                                           double *inflow_ratio = nullptr)
+  /** A water column 50 mm high on an open pressure boundary that carries
+   *  p(t) = @p p_bottom at its face (an inflow layer, also an outlet when
+   *  @p outflow); the side walls reach below the layer. */
+  CaseDescription
+  column_on_layer(const double p_bottom, const bool inflow, const bool outflow)
   {
     const double    L = 0.05, H = 0.05, dp = 0.0025;
     CaseDescription c;
@@ -166,18 +165,30 @@ namespace
     c.phases       = {water(15.0)};
     const double t = c.wall_layers * dp + 1e-9;
     c.domain       = Box{{0, 0, 0}, {L, 3 * H, 0}};
-    c.wall_boxes   = {Box{{-t, -t, 0}, {0, 3 * H + t, 0}},
-                      Box{{L, -t, 0}, {L + t, 3 * H + t, 0}}};
+    c.wall_boxes   = {Box{{-t, -4 * t, 0}, {0, 3 * H + t, 0}},
+                      Box{{L, -4 * t, 0}, {L + t, 3 * H + t, 0}}};
     PressureBoundaryDescription b;
     b.box                 = Box{{0, -t, 0}, {L, 0, 0}};
     b.reference_level     = 0.0;
     b.times               = {0.0, 1.0};
     b.pressures           = {p_bottom, p_bottom};
     b.inflow              = inflow;
+    b.outflow             = outflow;
     c.pressure_boundaries = {b};
     FillRegion f;
     f.box   = Box{{0, 0, 0}, {L, H, 0}};
     c.fills = {f};
+    return c;
+  }
+
+  /** Water column on an open pressure boundary that carries p(t). */
+  double
+  mean_vertical_speed_on_pressure_boundary(double  p_bottom,
+                                           double  t_end,
+                                           bool    inflow       = false,
+                                           double *inflow_ratio = nullptr)
+  {
+    const auto   c = column_on_layer(p_bottom, inflow, false);
     Solver<2>    s(solver_parameters<2>(c), c.phases, build_particles<2>(c));
     const double m0 = s.diagnostics().phase_mass[0];
     s.advance_to(t_end);
@@ -267,4 +278,32 @@ TEST(PressureBoundary, InflowLayerLetsWaterInUnderAHigherHead)
   // the test above); the rise is slower than a rigid column's 0.5 g t, the
   // quantitative check of the inflow against a head-driven flow is open.
   EXPECT_GT(v_high, 0.02);
+}
+
+// Water draining into an inflow-only layer joins it and stays: the layer
+// packs (and the neighbour search with it).  Below a 50 mm column whose
+// layer holds p = 0 at its face (the column's own head is rho g H), the
+// layer's count passes twice its first within 0.2 s and the run stops
+// naming the boundary and the remedy; the same layer as an outlet
+// ('outflow') lets the water leave and the run goes on.
+TEST(PressureBoundary, AnInflowOnlyLayerThatPacksStopsTheRunAnOutletDoesNot)
+{
+  auto run = [](const bool outflow) {
+    const auto c = column_on_layer(0.0, true, outflow);
+    Solver<2>  s(solver_parameters<2>(c), c.phases, build_particles<2>(c));
+    try
+      {
+        s.advance_to(0.2);
+      }
+    catch (const SphFailure &e)
+      {
+        return std::string(e.what());
+      }
+    return std::string();
+  };
+  const auto packed = run(false);
+  EXPECT_NE(packed.find("pressure boundary 0"), std::string::npos) << packed;
+  EXPECT_NE(packed.find("packs it"), std::string::npos) << packed;
+  EXPECT_NE(packed.find("'; outflow'"), std::string::npos) << packed;
+  EXPECT_EQ(run(true), "");
 }

@@ -346,3 +346,61 @@ TEST(SoilCaseFile, RoughSoilWalls)
   EXPECT_TRUE(rough.sph().numerics.rough_soil_walls);
   EXPECT_TRUE(solver_parameters<2>(rough.sph()).rough_soil_walls);
 }
+
+// The dike entries: an outlet layer ('outflow'), refused with 'closed'; the
+// crest monitor's ranges are read and checked (a reversed footprint, a
+// crest outside it) naming the entry.
+TEST(SoilCaseFile, OutletLayersAndTheCrestMonitorAreReadAndChecked)
+{
+  const std::string              crest = "  subsection Crest monitor\n"
+                                         "    set Enable = true\n"
+                                         "    set Ground level = 0.01\n"
+                                         "    set Footprint = 0, 0.04\n"
+                                         "    set Crest = 0.01, 0.03\n"
+                                         "  end\n";
+  const seepfail::coupling::Case c(write_case(
+    "outlet.prm",
+    column_case("",
+                "  set Pressure boundaries = water: 0,0.1 ; 0.04,0.115 ; 0.1 ; "
+                "0:0 ; inflow -y ; outflow\n" +
+                  crest)));
+  ASSERT_EQ(c.sph().pressure_boundaries.size(), 1u);
+  EXPECT_TRUE(c.sph().pressure_boundaries[0].outflow);
+  EXPECT_TRUE(solver_parameters<2>(c.sph()).pressure_boundaries[0].outflow);
+  const auto &m = c.sph().crest_monitor;
+  EXPECT_TRUE(m.enabled);
+  EXPECT_DOUBLE_EQ(m.ground_level, 0.01);
+  EXPECT_DOUBLE_EQ(m.footprint_lower, 0.0);
+  EXPECT_DOUBLE_EQ(m.footprint_upper, 0.04);
+  EXPECT_DOUBLE_EQ(m.crest_lower, 0.01);
+  EXPECT_DOUBLE_EQ(m.crest_upper, 0.03);
+
+  const auto closed = error_of(write_case(
+    "closed_outlet.prm",
+    column_case("",
+                "  set Pressure boundaries = water: 0,0.1 ; 0.04,0.115 ; 0.1 ; "
+                "0:0 ; closed ; outflow\n")));
+  EXPECT_NE(closed.find("'Pressure boundaries'"), std::string::npos) << closed;
+  EXPECT_NE(closed.find("cannot be an outlet"), std::string::npos) << closed;
+
+  auto with = [&](const std::string &from, const std::string &to) {
+    std::string s = crest;
+    s.replace(s.find(from), from.size(), to);
+    return s;
+  };
+  const auto reversed = error_of(write_case(
+    "reversed.prm",
+    column_case("", with("Footprint = 0, 0.04", "Footprint = 0.04, 0"))));
+  EXPECT_NE(reversed.find("'Crest monitor/Footprint'"), std::string::npos)
+    << reversed;
+  const auto outside = error_of(write_case(
+    "outside.prm",
+    column_case("", with("Crest = 0.01, 0.03", "Crest = 0.01, 0.05"))));
+  EXPECT_NE(outside.find("'Crest monitor/Crest'"), std::string::npos)
+    << outside;
+  const auto one = error_of(
+    write_case("one_value.prm",
+               column_case("", with("Crest = 0.01, 0.03", "Crest = 0.01"))));
+  EXPECT_NE(one.find("'Crest monitor/Crest'"), std::string::npos) << one;
+  EXPECT_NE(one.find("two x values"), std::string::npos) << one;
+}

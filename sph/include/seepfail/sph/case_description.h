@@ -156,6 +156,23 @@ namespace seepfail::sph
     double stop_after = 0.1;
   };
 
+  /**
+   * @brief Watch the crest of a dike (CrestMonitor): the height of the soil
+   *        surface above the ground over the dike's footprint, over time;
+   *        its last value is the residual height against overflow of the
+   *        seed's dike experiments (P2 2.2, P4 Table 3.2.1).
+   */
+  struct CrestMonitorDescription
+  {
+    bool   enabled      = false; ///< whether the crest is watched
+    double ground_level = 0;     ///< top of the foundation [m]
+    /** Horizontal range (first axis) of the dike's footprint [m]: the
+     *  columns in which the remaining soil is measured. */
+    double footprint_lower = 0, footprint_upper = 0;
+    /** Horizontal range of the crest [m]: the mean height there. */
+    double crest_lower = 0, crest_upper = 0;
+  };
+
   /** @brief Everything a standalone SPH run needs. */
   struct CaseDescription
   {
@@ -191,6 +208,8 @@ namespace seepfail::sph
     NumericsDescription numerics{};
     /** @brief Seepage-failure watch (off unless enabled). */
     FailureMonitorDescription failure_monitor{};
+    /** @brief Crest watch of a dike (off unless enabled). */
+    CrestMonitorDescription crest_monitor{};
     /** @brief Simulated time between snapshots and diagnostics [s]. */
     double output_interval = 0.01;
     /** @brief Simulated time between checkpoints [s] (0: only at the end). */

@@ -438,7 +438,16 @@ namespace seepfail::sph
     std::vector<double> volume;
     std::uint32_t       next_id = 0; ///< id of the next new particle
     std::vector<double> inflow_mass; ///< mass let in per phase [kg]
-    std::vector<double> rain_depth;  ///< per rainfall: fallen, not released [m]
+    /** Particles in each inflow-only open layer at the first check (see
+     *  check_layer_packing()). */
+    std::vector<std::size_t> layer_count0;
+    /** @brief Stop the run when fluid pushed back into an inflow-only
+     *         layer has packed it (it joins the layer and stays, and the
+     *         neighbour search slows to a crawl): more than twice the
+     *         layer's first count.  @throws SphFailure */
+    void
+                        check_layer_packing();
+    std::vector<double> rain_depth; ///< per rainfall: fallen, not released [m]
     double              rain_mass = 0, rain_rejected_mass = 0; ///< [kg]
     std::vector<std::uint32_t>     fluid_before; ///< fluid prefix count
     double                         t     = 0;
