@@ -351,10 +351,9 @@ namespace seepfail::sph
             prof.precision(9);
             prof << "# soil surface above the ground at time_s = " << s.time
                  << "\nx_m,soil_surface_m\n";
-            const auto   surface = crest->profile(solver);
-            const double x0      = c.crest_monitor.footprint_lower;
-            for (std::size_t k = 0; k < surface.size(); ++k)
-              prof << x0 + (k + 0.5) * c.dp << "," << surface[k] << "\n";
+            const double x0 = c.crest_monitor.footprint_lower;
+            for (std::size_t k = 0; k < s.surface.size(); ++k)
+              prof << x0 + (k + 0.5) * c.dp << "," << s.surface[k] << "\n";
             run.add_file(name, "soil surface of the dike over its footprint");
           }
         if (monitor)

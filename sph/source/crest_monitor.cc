@@ -92,7 +92,8 @@ namespace seepfail::sph
   {
     CrestSample s;
     s.time               = solver.time();
-    const auto   surface = profile(solver);
+    s.surface            = profile(solver);
+    const auto  &surface = s.surface;
     double       sum     = 0;
     unsigned int n       = 0;
     for (std::size_t c = 0; c < surface.size(); ++c)

@@ -27,6 +27,9 @@ namespace seepfail::sph
     /** Soil above the ground within the footprint as a fraction of the
      *  first sample's (by particle count) [-]. */
     double soil_fraction = 1;
+    /** The surface height above the ground of every column of the
+     *  footprint, left to right [m] (CrestMonitor::profile). */
+    std::vector<double> surface;
   };
 
   /**

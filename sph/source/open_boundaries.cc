@@ -1,0 +1,232 @@
+// The solver's open pressure boundaries (P3 2.7; DESIGN.md section 4):
+// inflow and outflow through the layers of a pressure boundary, the removal
+// of particles that leave, and the check that an inflow-only layer does not
+// pack with fluid pushed back into it.
+#include <seepfail/sph/solver.h>
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace seepfail::sph
+{
+  template <int dim>
+  const Vec<dim> *
+  Solver<dim>::inflow_normal_of(const std::size_t i) const
+  {
+    const auto *b = open_layer_of(i);
+    return b ? &b->inflow_normal : nullptr;
+  }
+
+  template <int dim>
+  const PressureBoundary<dim> *
+  Solver<dim>::open_layer_of(const std::size_t i) const
+  {
+    // The inflow layer a particle belongs to: inside its box, or beyond the
+    // inner face by less than a layer (it is about to enter).
+    for (const auto &b : prm.pressure_boundaries)
+      {
+        if (b.inflow_normal.squaredNorm() == 0)
+          continue;
+        bool inside = true;
+        for (int d = 0; d < dim; ++d)
+          {
+            double       lo = b.lower[d], hi = b.upper[d];
+            const double extent = hi - lo;
+            if (b.inflow_normal[d] > 0)
+              hi += extent;
+            else if (b.inflow_normal[d] < 0)
+              lo -= extent;
+            inside = inside && ps.x[i][d] >= lo && ps.x[i][d] <= hi;
+          }
+        if (inside)
+          return &b;
+      }
+    return nullptr;
+  }
+
+  template <int dim>
+  void
+  Solver<dim>::remove_particles(const std::vector<char> &keep)
+  {
+    const std::size_t n = ps.size();
+    ps.for_each_array([&](auto &array) {
+      if (array.size() != n)
+        return; // an unused (empty) soil array
+      std::size_t w = 0;
+      for (std::size_t r = 0; r < n; ++r)
+        if (keep[r])
+          array[w++] = array[r];
+      array.resize(w);
+    });
+  }
+
+
+  namespace
+  {
+    /** Whether @p x lies within the lateral extent of the open layer @p b;
+     *  then its inflow @p axis, how far @p x lies beyond the layer's inner
+     *  face into the domain (@p beyond, negative inside the layer) and the
+     *  layer's @p thickness. */
+    template <int dim>
+    bool
+    beside_layer(const PressureBoundary<dim> &b,
+                 const Vec<dim>              &x,
+                 int                         &axis,
+                 double                      &beyond,
+                 double                      &thickness)
+    {
+      axis = -1;
+      for (int d = 0; d < dim; ++d)
+        if (b.inflow_normal[d] != 0)
+          axis = d;
+      if (axis < 0)
+        return false;
+      for (int d = 0; d < dim; ++d)
+        if (d != axis && (x[d] < b.lower[d] || x[d] > b.upper[d]))
+          return false;
+      const double sgn  = b.inflow_normal[axis];
+      const double face = sgn > 0 ? b.upper[axis] : b.lower[axis];
+      thickness         = b.upper[axis] - b.lower[axis];
+      beyond            = sgn * (x[axis] - face);
+      return true;
+    }
+  } // namespace
+
+  template <int dim>
+  void
+  Solver<dim>::open_boundaries()
+  {
+    // Serial: crossings are rare and the order of new particles must not
+    // depend on threads.
+    // Outlets: a layer particle carried past the layer's far side leaves.
+    bool any_outlet = false;
+    for (const auto &b : prm.pressure_boundaries)
+      any_outlet = any_outlet || b.outflow;
+    if (any_outlet)
+      {
+        std::vector<char> keep(ps.size(), 1);
+        bool              gone = false;
+        for (std::size_t i = 0; i < ps.size(); ++i)
+          {
+            if (ps.kind[i] != ParticleKind::pressure)
+              continue;
+            for (const auto &b : prm.pressure_boundaries)
+              {
+                int    axis;
+                double beyond, thickness;
+                if (b.outflow &&
+                    beside_layer(b, ps.x[i], axis, beyond, thickness) &&
+                    beyond < -thickness && beyond > -3 * thickness)
+                  {
+                    keep[i] = 0;
+                    gone    = true;
+                    break;
+                  }
+              }
+          }
+        if (gone)
+          remove_particles(keep);
+      }
+    const std::size_t n = ps.size();
+    for (std::size_t i = 0; i < n; ++i)
+      {
+        if (ps.kind[i] == ParticleKind::wall)
+          continue;
+        const bool fluid = ps.kind[i] == ParticleKind::fluid;
+        for (const auto &b : prm.pressure_boundaries)
+          {
+            int    axis;
+            double beyond, thickness;
+            if (!beside_layer(b, ps.x[i], axis, beyond, thickness))
+              continue;
+            const double sgn = b.inflow_normal[axis];
+            if (fluid)
+              {
+                // Fluid of the layer's phase pushed back into the layer
+                // joins it (outflow).  Another phase does not: a soil
+                // particle there would come out again as the layer's water
+                // with a soil particle's mass.
+                if (ps.phase[i] == b.phase && beyond < 0 &&
+                    beyond >= -thickness)
+                  {
+                    ps.kind[i] = ParticleKind::pressure;
+                    ps.v[i].setZero();
+                    inflow_mass[ps.phase[i]] -= ps.m[i];
+                    break;
+                  }
+                continue;
+              }
+            if (beyond <= 0 || beyond > thickness)
+              continue;
+            // Enter the domain as fluid; a new layer particle behind it.
+            Vec<dim> behind = ps.x[i];
+            behind[axis] -= sgn * thickness;
+            const double   mass = ps.m[i], density = ps.rho[i], h = ps.h0[i];
+            const Vec<dim> velocity = ps.v[i];
+            ps.kind[i]              = ParticleKind::fluid;
+            ps.phase[i]             = b.phase;
+            ps.rho[i] =
+              b.porosity *
+              phase_table[b.phase].density(ps.p[i], prm.background_pressure);
+            ps.a[i].setZero();
+            inflow_mass[b.phase] += mass;
+            ps.add(behind, ParticleKind::pressure, b.phase, mass, density, h);
+            ps.v.back()  = velocity;
+            ps.id.back() = next_id++;
+            if (has_soil)
+              {
+                ps.normal.back()   = b.inflow_normal;
+                ps.porosity.back() = b.porosity;
+                ps.porosity[i]     = b.porosity;
+              }
+            break;
+          }
+      }
+  }
+
+  template <int dim>
+  void
+  Solver<dim>::check_layer_packing()
+  {
+    const auto              &bs = prm.pressure_boundaries;
+    std::vector<std::size_t> count(bs.size(), 0);
+    for (std::size_t i = 0; i < ps.size(); ++i)
+      if (ps.kind[i] == ParticleKind::pressure)
+        for (std::size_t k = 0; k < bs.size(); ++k)
+          if ((ps.x[i].array() >= bs[k].lower.array()).all() &&
+              (ps.x[i].array() <= bs[k].upper.array()).all())
+            {
+              ++count[k];
+              break;
+            }
+    if (layer_count0.empty())
+      {
+        layer_count0 = count;
+        return;
+      }
+    for (std::size_t k = 0; k < bs.size(); ++k)
+      if (bs[k].inflow_normal.squaredNorm() > 0 && !bs[k].outflow &&
+          count[k] > 2 * layer_count0[k] + 8)
+        fail("the open layer of pressure boundary " + std::to_string(k) +
+               " (0-based) holds " + std::to_string(count[k]) + " particles, " +
+               std::to_string(layer_count0[k]) +
+               " at the start: fluid flowing back into an inflow-only layer "
+               "joins it and packs it; end the boundary's item with "
+               "'; outflow' to let the fluid leave through it",
+             ps.size());
+  }
+
+#define SEEPFAIL_OPEN_BOUNDARIES_INSTANTIATE(D)                             \
+  template const Vec<D> *Solver<D>::inflow_normal_of(std::size_t) const;    \
+  template const PressureBoundary<D> *Solver<D>::open_layer_of(std::size_t) \
+    const;                                                                  \
+  template void Solver<D>::remove_particles(const std::vector<char> &);     \
+  template void Solver<D>::open_boundaries();                               \
+  template void Solver<D>::check_layer_packing();
+  SEEPFAIL_OPEN_BOUNDARIES_INSTANTIATE(2)
+  SEEPFAIL_OPEN_BOUNDARIES_INSTANTIATE(3)
+#undef SEEPFAIL_OPEN_BOUNDARIES_INSTANTIATE
+} // namespace seepfail::sph
