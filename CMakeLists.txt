@@ -21,6 +21,7 @@ option(SEEPFAIL_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanit
 option(SEEPFAIL_NATIVE "Optimise the SPH kernels for this CPU (-march=native)" ON)
 option(SEEPFAIL_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(SEEPFAIL_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+option(SEEPFAIL_PCH "Precompile the deal.II, Eigen, JSON and GoogleTest headers" ON)
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(GNUInstallDirs)

@@ -51,3 +51,56 @@ if(NOT TARGET seepfail_dealii)
     $<$<NOT:$<CONFIG:Debug>>:${DEAL_II_TARGET_RELEASE}>)
   target_compile_features(seepfail_dealii INTERFACE cxx_std_17)
 endif()
+
+# ---- precompiled headers (SEEPFAIL_PCH) -----------------------------------
+# Parsing the deal.II headers (PETSc, p4est and boost behind them) takes
+# 10-20 s of CPU per translation unit, deal.II/base/mpi.h alone 7 s; that
+# was the larger part of a from-scratch build.  One precompiled header per
+# set of compile flags is built once and reused (REUSE_FROM) by every target
+# with the same flags: GCC takes a .gch only when -O, -march, -fopenmp and
+# the macros the headers test agree, and CMake's -Winvalid-pch says when it
+# does not.  Macros no precompiled header uses (SEEPFAIL_SOURCE_DIR, ...) do
+# not matter.  The headers are the ones the sources include.
+set(SEEPFAIL_PCH_STD_HEADERS
+  <algorithm> <array> <chrono> <cmath> <cstdint> <cstdio> <cstring>
+  <filesystem> <fstream> <functional> <iomanip> <iostream> <limits> <map>
+  <memory> <set> <sstream> <stdexcept> <string> <tuple> <utility> <vector>
+  <nlohmann/json.hpp>)
+set(SEEPFAIL_PCH_DEALII_HEADERS
+  <deal.II/base/exceptions.h> <deal.II/base/function.h>
+  <deal.II/base/function_lib.h> <deal.II/base/geometry_info.h>
+  <deal.II/base/index_set.h> <deal.II/base/mpi.h>
+  <deal.II/base/parameter_handler.h> <deal.II/base/patterns.h>
+  <deal.II/base/point.h> <deal.II/base/quadrature.h>
+  <deal.II/base/quadrature_lib.h> <deal.II/base/tensor.h>
+  <deal.II/base/utilities.h>
+  <deal.II/distributed/grid_refinement.h>
+  <deal.II/distributed/solution_transfer.h> <deal.II/distributed/tria.h>
+  <deal.II/dofs/dof_handler.h> <deal.II/dofs/dof_tools.h>
+  <deal.II/fe/fe_q.h> <deal.II/fe/fe_values.h> <deal.II/fe/mapping.h>
+  <deal.II/fe/mapping_q.h> <deal.II/fe/mapping_q1.h>
+  <deal.II/grid/grid_generator.h> <deal.II/grid/grid_in.h>
+  <deal.II/grid/grid_tools.h> <deal.II/grid/tria.h>
+  <deal.II/lac/affine_constraints.h> <deal.II/lac/dynamic_sparsity_pattern.h>
+  <deal.II/lac/full_matrix.h> <deal.II/lac/petsc_sparse_matrix.h>
+  <deal.II/lac/petsc_vector.h> <deal.II/lac/sparsity_tools.h>
+  <deal.II/lac/vector.h>
+  <deal.II/numerics/data_out.h> <deal.II/numerics/data_postprocessor.h>
+  <deal.II/numerics/error_estimator.h> <deal.II/numerics/vector_tools.h>)
+set(SEEPFAIL_PCH_EIGEN_HEADERS <Eigen/Core> <Eigen/LU> <Eigen/Cholesky>)
+
+# seepfail_precompile_headers(target header...): a precompiled header of its
+# own for target (PRIVATE: nothing of it is exported).
+function(seepfail_precompile_headers target)
+  if(SEEPFAIL_PCH)
+    target_precompile_headers(${target} PRIVATE ${ARGN})
+  endif()
+endfunction()
+
+# seepfail_reuse_precompiled_headers(target owner): target compiles with the
+# precompiled header of owner; their compile flags must agree (see above).
+function(seepfail_reuse_precompiled_headers target owner)
+  if(SEEPFAIL_PCH)
+    target_precompile_headers(${target} REUSE_FROM ${owner})
+  endif()
+endfunction()

@@ -9,4 +9,8 @@ target_include_directories(seepfail_coupling PUBLIC
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(seepfail_coupling PUBLIC seepfail_fem seepfail_sph seepfail_common)
 seepfail_target_options(seepfail_coupling)
+# Not the one of seepfail_fem: -fopenmp (from seepfail_sph) defines _OPENMP,
+# which the headers test.
+seepfail_precompile_headers(seepfail_coupling ${SEEPFAIL_PCH_DEALII_HEADERS}
+  ${SEEPFAIL_PCH_EIGEN_HEADERS} ${SEEPFAIL_PCH_STD_HEADERS})
 seepfail_install_library(seepfail_coupling ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -8,4 +8,5 @@ target_include_directories(seepfail_fem PUBLIC
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(seepfail_fem PUBLIC seepfail_common seepfail_dealii MPI::MPI_CXX)
 seepfail_target_options(seepfail_fem)
+seepfail_precompile_headers(seepfail_fem ${SEEPFAIL_PCH_DEALII_HEADERS} ${SEEPFAIL_PCH_STD_HEADERS})
 seepfail_install_library(seepfail_fem ${CMAKE_CURRENT_SOURCE_DIR}/include)

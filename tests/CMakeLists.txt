@@ -33,6 +33,14 @@ function(seepfail_add_test name)
     SEEPFAIL_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     SEEPFAIL_SHARED_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data")
   seepfail_target_options(${name})
+  # The precompiled header of the library whose compile flags the test has.
+  if("seepfail_coupling" IN_LIST T_LIBRARIES)
+    seepfail_reuse_precompiled_headers(${name} seepfail_coupling)
+  elseif("seepfail_fem" IN_LIST T_LIBRARIES)
+    seepfail_reuse_precompiled_headers(${name} seepfail_fem)
+  elseif("seepfail_sph" IN_LIST T_LIBRARIES)
+    seepfail_reuse_precompiled_headers(${name} seepfail_sph_test_pch)
+  endif()
   if(T_LABEL STREQUAL "mpi")
     target_sources(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests/common/mpi_test_main.cc)
     target_link_libraries(${name} PRIVATE seepfail_dealii MPI::MPI_CXX)
@@ -46,6 +54,17 @@ function(seepfail_add_test name)
     PROPERTIES LABELS ${T_LABEL} TIMEOUT ${T_TIMEOUT} PROCESSORS ${processors}
       ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMP_NUM_THREADS=${T_THREADS}")
 endfunction()
+
+# The SPH tests do not have the flags of seepfail_sph (-O3 -march=native):
+# their precompiled header (with GoogleTest) is built by this object library,
+# with the flags of a test linking seepfail_sph.
+if(SEEPFAIL_PCH)
+  add_library(seepfail_sph_test_pch OBJECT common/pch_anchor.cc)
+  target_link_libraries(seepfail_sph_test_pch PRIVATE seepfail_sph GTest::gtest)
+  seepfail_target_options(seepfail_sph_test_pch)
+  seepfail_precompile_headers(seepfail_sph_test_pch <gtest/gtest.h>
+    ${SEEPFAIL_PCH_EIGEN_HEADERS} ${SEEPFAIL_PCH_STD_HEADERS})
+endif()
 
 foreach(dir common fem sph coupling apps install)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
