@@ -22,10 +22,29 @@ option(SEEPFAIL_NATIVE "Optimise the SPH kernels for this CPU (-march=native)" O
 option(SEEPFAIL_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(SEEPFAIL_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 option(SEEPFAIL_PCH "Precompile the deal.II, Eigen, JSON and GoogleTest headers" ON)
+set(SEEPFAIL_LINKER "gold" CACHE STRING
+  "Linker the compiler is told to use (-fuse-ld=): gold (binutils), lld, bfd; empty for the compiler's default")
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(GNUInstallDirs)
 include(SeepfailTargets)
+
+# The linker.  GNU ld (bfd) takes 20-50 s to link one test program against
+# deal.II, PETSc and the static seepfail libraries, and the suite has about
+# 50 programs; gold, which binutils ships beside it, links the same program
+# in about 2 s (coupling_staged_analysis: 48 s with bfd, 2.3 s with gold,
+# 1.0 s with lld).  A linker the compiler cannot use is left out with a
+# message.
+if(SEEPFAIL_LINKER)
+  include(CheckLinkerFlag)
+  string(MAKE_C_IDENTIFIER "${SEEPFAIL_LINKER}" seepfail_linker_id)
+  check_linker_flag(CXX "-fuse-ld=${SEEPFAIL_LINKER}" SEEPFAIL_HAVE_LINKER_${seepfail_linker_id})
+  if(SEEPFAIL_HAVE_LINKER_${seepfail_linker_id})
+    add_link_options("-fuse-ld=${SEEPFAIL_LINKER}")
+  else()
+    message(STATUS "seepfail: the compiler cannot link with -fuse-ld=${SEEPFAIL_LINKER}; using its default linker")
+  endif()
+endif()
 
 find_package(MPI REQUIRED COMPONENTS C CXX)
 find_package(OpenMP REQUIRED COMPONENTS CXX)
