@@ -465,9 +465,11 @@ main(int argc, char **argv)
                  "from the staged first hand-off's head up in "
                  "--head-step steps, until the ground fails)")
     ->delimiter(',');
-  compare->add_option("--head-step",
-                      compare_options.head_step,
-                      "full-domain SPH: head step [m] (default 0.01)");
+  compare->add_option(
+    "--head-step",
+    compare_options.head_step,
+    "full-domain SPH: head step [m] (default 0.005, the seed's last raising "
+    "steps; a level between lattice rows fills its row in part)");
   compare->add_option("--max-runs",
                       compare_options.max_sph_runs,
                       "full-domain SPH: held heads at most (default 8)");

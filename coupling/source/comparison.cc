@@ -132,7 +132,10 @@ namespace seepfail::coupling
         "a reservoir at tailwater + dH = " + std::to_string(level) +
         " m is above the SPH domain's top " +
         std::to_string(d.domain.upper[1]) + " m");
+    // The level need not lie on a lattice row (a 5 mm step at dp = 10 mm):
+    // the row it cuts is filled in part (FillRegion::level_top).
     reservoir->box.upper[1] = level;
+    reservoir->level_top    = true;
   }
 
   ComparisonResult

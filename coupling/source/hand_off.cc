@@ -402,11 +402,23 @@ namespace seepfail::coupling
             box_text(x0, z0, x1, zg) +
             " is not flat at z = " + std::to_string(zg) +
             " m (this version needs a flat ground in the region)");
-        const double h = psi + zg - 0.5 * dp; // total head at the surface
+        // The free-water level: the total head on the ground surface (the
+        // reservoir's or the tailwater's), evaluated just below it.  It
+        // need not lie on a lattice row (the seed's 5 mm steps at dp =
+        // 10 mm): the columns hold their whole rows and the row the level
+        // cuts is filled in part, evenly spread along the ground
+        // (FillRegion::level_top), so that the mean level is the head.
+        double psi_s;
+        if (!problem.evaluate(dealii::Point<2>(xc, zg - 1e-6 * dp), psi_s, gh))
+          psi_s = psi + 0.5 * dp;
+        const double h = psi_s + zg; // total head at the surface
         if (h > zg + 0.25 * dp)
           {
-            level[i] = h;
-            rows[i]  = std::lround((h - zg) / dp);
+            double n = (h - zg) / dp;
+            if (std::abs(n - std::round(n)) < 1e-3) // on a row: exactly
+              n = std::round(n);
+            level[i] = zg + n * dp;
+            rows[i]  = static_cast<long>(std::floor(n));
           }
       }
     // Under a wall (the pile) the column carries the free water of its
@@ -416,7 +428,7 @@ namespace seepfail::coupling
       {
         if (!in_wall[i])
           {
-            water_depth[i] = rows[i] * dp;
+            water_depth[i] = level[i] - zg;
             continue;
           }
         // the lower of the two neighbours' levels (the tailwater under a
@@ -425,13 +437,13 @@ namespace seepfail::coupling
         for (long j = i - 1; j >= 0; --j)
           if (!in_wall[j])
             {
-              lowest = std::min(lowest, zg + rows[j] * dp);
+              lowest = std::min(lowest, level[j]);
               break;
             }
         for (long j = i + 1; j < nx; ++j)
           if (!in_wall[j])
             {
-              lowest = std::min(lowest, zg + rows[j] * dp);
+              lowest = std::min(lowest, level[j]);
               break;
             }
         water_depth[i] = std::isfinite(lowest) ? lowest - zg : 0.0;
@@ -439,7 +451,7 @@ namespace seepfail::coupling
     double max_level = zg;
     for (long i = 0; i < nx; ++i)
       if (!in_wall[i])
-        max_level = std::max(max_level, zg + rows[i] * dp);
+        max_level = std::max(max_level, level[i]);
 
     // Levels either side of the walls: the upstream and tailwater levels.
     const double xp     = fem.post.pile_x;
@@ -451,9 +463,9 @@ namespace seepfail::coupling
         {
           const double xc = x0 + (i + 0.5) * dp;
           if ((xc - xp) * side > 0)
-            tw_sum += zg + rows[i] * dp, ++tw_n;
+            tw_sum += level[i], ++tw_n;
           else
-            up_sum += zg + rows[i] * dp, ++up_n;
+            up_sum += level[i], ++up_n;
         }
     s.upstream_level  = up_n ? up_sum / up_n : zg;
     s.tailwater_level = tw_n ? tw_sum / tw_n : zg;
@@ -473,15 +485,17 @@ namespace seepfail::coupling
     f.box   = sph::Box{{x0, z0, 0}, {x1, zg, 0}};
     c.fills.push_back(f);
     for (long i = 0; i < nx; ++i)
-      if (!in_wall[i] && rows[i] > 0)
+      if (!in_wall[i] && level[i] > zg)
         {
           const double xc = x0 + (i + 0.5) * dp;
-          f.box           = sph::Box{{xc - 0.5 * dp, zg, 0},
-                           {xc + 0.5 * dp, zg + rows[i] * dp, 0}};
+          f.box =
+            sph::Box{{xc - 0.5 * dp, zg, 0}, {xc + 0.5 * dp, level[i], 0}};
+          f.level_top = true;
           c.fills.push_back(f);
         }
-    f.phase = sph.name;
-    f.box   = sph::Box{{x0, z0, 0}, {x1, zg, 0}};
+    f.level_top = false;
+    f.phase     = sph.name;
+    f.box       = sph::Box{{x0, z0, 0}, {x1, zg, 0}};
     c.fills.push_back(f);
 
     if (wall_left)
@@ -557,7 +571,7 @@ namespace seepfail::coupling
           {
             sph::PressureBoundaryDescription b;
             b.box             = sph::Box{{xa, zg, 0}, {xb, top, 0}};
-            b.reference_level = top;
+            b.reference_level = level[i_edge]; // p = 0 at the free level
             b.pressures       = {0.0};
             b.times           = {0.0};
             b.phase           = wph.name;
@@ -675,7 +689,7 @@ namespace seepfail::coupling
         if (z > zg)
           {
             // free water
-            const double p = rw * g_earth * (zg + rows[col] * dp - z);
+            const double p = rw * g_earth * (level[col] - z);
             ps.rho[i]      = wph.density(std::max(p, 0.0), pb);
             ps.p[i]        = std::max(p, 0.0);
             continue;

@@ -573,8 +573,21 @@ namespace seepfail::coupling
       {
         const auto [phase, rest] = tagged("Fill boxes", item);
         sph::FillRegion f;
-        f.phase = phase;
-        f.box   = box("Fill boxes", rest, d.dim);
+        f.phase           = phase;
+        const auto fields = split(rest, ';');
+        if (fields.size() == 3)
+          {
+            if (trim(fields[2]) != "level")
+              bad("Fill boxes",
+                  item,
+                  "the optional third field of a box is 'level' (its top "
+                  "is a free-water level between lattice rows), not '" +
+                    trim(fields[2]) + "'");
+            f.level_top = true;
+            f.box       = box("Fill boxes", fields[0] + ";" + fields[1], d.dim);
+          }
+        else
+          f.box = box("Fill boxes", rest, d.dim);
         d.fills.push_back(f);
       }
     for (const auto &item : split(prm.get("Fill polygons"), '|'))

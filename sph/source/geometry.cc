@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <map>
 #include <stdexcept>
 
@@ -46,13 +47,49 @@ namespace seepfail::sph
       return inside;
     }
 
+    /** Whether lattice column i (its index along x) is one of the
+     *  fraction f of the columns that carry the part row of a level-top
+     *  fill (FillRegion::level_top): evenly spread, Bresenham's rule. */
+    bool
+    carries_part_row(const long i, const double f)
+    {
+      return std::floor((i + 1) * f + 0.5) > std::floor(i * f + 0.5);
+    }
+
+    /** Fraction of the lattice row centred at height y (spacing dp) that
+     *  lies below the level: 0 for a row above it, 1 below it. */
+    double
+    row_fraction_below(const double y, const double level, const double dp)
+    {
+      double f = (level - (y - 0.5 * dp)) / dp;
+      if (std::abs(f - std::round(f)) < 1e-6) // on a lattice line
+        f = std::round(f);
+      return std::clamp(f, 0.0, 1.0);
+    }
+
     template <int dim>
     bool
-    in_fill(const FillRegion &f, const Vec<dim> &x)
+    in_fill(const FillRegion &f,
+            const Vec<dim>   &x,
+            const long        column,
+            const double      dp)
     {
       switch (f.shape)
         {
           case FillRegion::Shape::box:
+            if (f.level_top)
+              {
+                // the box's lateral extent and bottom as usual, its top the
+                // level: rows below it whole, the cut row in part
+                Box b = f.box;
+                b.upper[dim - 1] += dp;
+                if (!in_box<dim>(b, x))
+                  return false;
+                const double frac =
+                  row_fraction_below(x[dim - 1], f.box.upper[dim - 1], dp);
+                return frac >= 1.0 ||
+                       (frac > 0 && carries_part_row(column, frac));
+              }
             return in_box<dim>(f.box, x);
           case FillRegion::Shape::polygon:
             return in_polygon(f.vertices, x[0], x[1]);
@@ -115,7 +152,10 @@ namespace seepfail::sph
           static_cast<long>(std::ceil((top[d] - origin[d]) / dp)) + layers + 1;
       }
     std::vector<std::uint8_t> fluid_phase_of_point;
-    ParticleSet<dim>          ps;
+    // The free-water level of the fill that placed each fluid particle
+    // (FillRegion::level_top; NaN: the lattice top of its column).
+    std::vector<double> fill_level;
+    ParticleSet<dim>    ps;
     struct Column
     {
       std::vector<std::pair<double, std::size_t>> points; // height, index
@@ -150,14 +190,21 @@ namespace seepfail::sph
               x[d] = origin[d] + (k[d] + 0.5) * dp;
             if (free_space(x))
               {
-                int phase = -1, soil = -1;
+                int    phase = -1, soil = -1;
+                double level = std::numeric_limits<double>::quiet_NaN();
                 for (std::size_t f = 0; f < c.fills.size(); ++f)
-                  if (in_fill<dim>(c.fills[f], x))
+                  if (in_fill<dim>(c.fills[f], x, k[0], dp))
                     {
                       if (c.phases[fill_phase[f]].is_soil())
                         soil = fill_phase[f];
                       else
-                        phase = fill_phase[f];
+                        {
+                          phase = fill_phase[f];
+                          level = c.fills[f].shape == FillRegion::Shape::box &&
+                                      c.fills[f].level_top
+                                    ? c.fills[f].box.upper[dim - 1]
+                                    : std::numeric_limits<double>::quiet_NaN();
+                        }
                     }
                 // Pore fraction: the soil's n0, 1 outside soil.
                 const double n_pore = soil >= 0 ? c.phases[soil].porosity : 1.0;
@@ -192,6 +239,9 @@ namespace seepfail::sph
                   ps.porosity.back() = n_pore;
                 columns[{k[0], dim == 3 ? k[1] : 0}].points.push_back(
                   {x[dim - 1], ps.size() - 1});
+                fill_level.resize(ps.size(),
+                                  std::numeric_limits<double>::quiet_NaN());
+                fill_level.back() = level;
                 continue;
               }
             bool in_pressure = false;
@@ -332,8 +382,15 @@ namespace seepfail::sph
               const std::size_t i  = pts[q].second;
               const auto       &ph = c.phases[ps.phase[i]];
               const double      z  = pts[q].first;
+              const bool        level_fill =
+                i < fill_level.size() && std::isfinite(fill_level[i]);
               if (q == 0 || z_prev - z > 1.5 * dp)
-                p_gauge = 0.5 * dp * ph.rho0 * g, rho_prev = ph.rho0;
+                // the top of a column: half a cell of weight above the
+                // particle, or the weight below a level-top fill's level
+                p_gauge =
+                  (level_fill ? std::max(0.0, fill_level[i] - z) : 0.5 * dp) *
+                  ph.rho0 * g,
+                rho_prev = ph.rho0;
               else
                 p_gauge += 0.5 * (rho_prev + ph.rho0) * g * (z_prev - z);
               // A common water table: at least its head below a pile or a

@@ -387,8 +387,20 @@ namespace seepfail::sph
                       soil_phase[ps.phase[j]] != soil_i)
                     continue;
                 }
-              const Vec<dim> vij =
-                ps.kind[j] != ParticleKind::wall ? Vec<dim>(vi - ps.v[j]) : vi;
+              // Walls are at rest.  So is a pressure layer for the soil: it
+              // moves with its fluid's inflow speed, but the soil sees it as
+              // a wall (soil_coupling.cc) and as the ground continued beyond
+              // the face (the pore fraction).  With the layer's speed a soil
+              // particle next to a cut face of a staged region saw a wall
+              // driven into it at the seepage speed: its density rose 0.9 %
+              // in 0.5 s (loose sheet pile, 140 mm), the pore water's
+              // porosity fell and the region's pore pressure rose 2-7 mm of
+              // head above the FEM's.
+              bool at_rest = ps.kind[j] == ParticleKind::wall;
+              if constexpr (with_soil)
+                at_rest = at_rest ||
+                          (soil_i != 0 && ps.kind[j] == ParticleKind::pressure);
+              const Vec<dim> vij = at_rest ? vi : Vec<dim>(vi - ps.v[j]);
               sum += ps.m[j] / ps.rho[j] * F * vij.dot(rij);
             }
         ps.drho[i]   = ps.rho[i] * sum;

@@ -121,6 +121,35 @@ TEST(CaseFile, SphFillBoxOutsideTheDomainIsNamed)
   EXPECT_NE(m.find("'Fill boxes'"), std::string::npos) << m;
 }
 
+// A fill box's optional third field 'level': its top is a free-water level
+// between lattice rows (sph::FillRegion::level_top); anything else there is
+// named with what is allowed.
+TEST(CaseFile, SphFillBoxLevelFieldIsReadAndAWrongOneNamed)
+{
+  const std::string head = "set Analysis = sph\n"
+                           "subsection SPH\n"
+                           "  set Domain = 0,0 ; 0.3,0.2\n"
+                           "  set Tank = 0,0 ; 0.3,0.2\n";
+  const auto        good =
+    write_case("sph_level_box.prm",
+               head +
+                 "  set Fill boxes = water: 0,0 ; 0.3,0.105 ; level | water: "
+                 "0,0.15 ; 0.1,0.2\nend\n");
+  const auto d = seepfail::coupling::Case(good).sph();
+  ASSERT_EQ(d.fills.size(), 2u);
+  EXPECT_TRUE(d.fills[0].level_top);
+  EXPECT_NEAR(d.fills[0].box.upper[1], 0.105, 1e-15);
+  EXPECT_FALSE(d.fills[1].level_top);
+  const auto bad =
+    write_case("sph_bad_level.prm",
+               head + "  set Fill boxes = water: 0,0 ; 0.3,0.105 ; "
+                      "levle\nend\n");
+  const std::string m = error_of(bad);
+  EXPECT_NE(m.find("sph_bad_level.prm"), std::string::npos) << m;
+  EXPECT_NE(m.find("'Fill boxes'"), std::string::npos) << m;
+  EXPECT_NE(m.find("'level'"), std::string::npos) << m;
+}
+
 TEST(CaseFile, ShippedHoldingCasesParse)
 {
   for (const char *name : {"holding_L-1.prm", "holding_D-3.prm"})

@@ -265,13 +265,21 @@ TEST(StagedHandOff, MapsPorosityDisplacementAndStressBackToTheMesh)
 // The staged analysis of the seed's sheet-pile test, loose sand (apps/cases/
 // staged_sheet_pile_loose.prm; its header says how it is set up).  Seed P1
 // Table 2.1.1: dH_cr = 142 mm.  The full-domain SPH of the same tank at the
-// same dp (tests/sph/sheet_pile_test.cc) stands at 140 mm and fails at 150.
+// same dp and hold (0.8 s; tests/sph/sheet_pile_test.cc, `seepfail
+// compare`) stands at 140 and 145 mm and fails at 150 mm; the issue's
+// target is the staged failure head within 5 % of that.
 TEST(StagedSheetPile, FailsWithinTenPercentOfTheExperiment)
 {
+  // The shipped case, its first hand-offs left out for the test's time:
+  // hand-offs from FS 0.9 (135 mm) on, not 1 (125 mm; 125 and 130 mm stand
+  // as 135 does, see the case's header).
   const auto     c   = staged_case([](std::string t) {
+    t = std::regex_replace(t,
+                           std::regex("set Write snapshots = true"),
+                           "set Write snapshots = false");
     return std::regex_replace(t,
-                              std::regex("set Write snapshots = true"),
-                              "set Write snapshots = false");
+                              std::regex("set Safety factor threshold = 1"),
+                              "set Safety factor threshold = 0.9");
   });
   const fs::path dir = scratch("run");
   RunDirectory   run(dir, "staged", "test");
@@ -280,10 +288,10 @@ TEST(StagedSheetPile, FailsWithinTenPercentOfTheExperiment)
   ASSERT_TRUE(res.at("staged_ground_failed").get<bool>());
   const auto &h = res.at("staged_handoffs");
   ASSERT_GE(h.size(), 1u);
-  // The first hand-off: the first 10 mm step at which the FEM's plain
-  // Terzaghi prism FS has fallen below 1 (121 mm in this tank).
-  EXPECT_NEAR(h[0].at("delta_H_m").get<double>(), 0.13, 1e-9);
-  EXPECT_LE(h[0].at("prism_safety_factor").get<double>(), 1.0);
+  // The first hand-off: the first 5 mm step at which the FEM's plain
+  // Terzaghi prism FS has fallen below 0.9 (FS = 121 mm / dH).
+  EXPECT_NEAR(h[0].at("delta_H_m").get<double>(), 0.135, 1e-9);
+  EXPECT_LE(h[0].at("prism_safety_factor").get<double>(), 0.9);
   for (const auto &x : h)
     {
       EXPECT_LT(std::abs(x.at("soil_mass_error").get<double>()), 0.01);
@@ -292,7 +300,7 @@ TEST(StagedSheetPile, FailsWithinTenPercentOfTheExperiment)
   const double dH = res.at("staged_delta_H_at_failure_m").get<double>();
   std::cout << "Staged sheet pile (loose): " << h.size()
             << " hand-offs, failed at dH = " << dH
-            << " m (seed 0.142 m; full-domain SPH: stands 0.140, fails "
+            << " m (seed 0.142 m; full-domain SPH: stands 0.145, fails "
                "0.150), SPH "
             << res.at("staged_sph_wall_s").get<double>() << " s of "
             << res.at("staged_wall_s").get<double>() << " s\n";
@@ -300,8 +308,8 @@ TEST(StagedSheetPile, FailsWithinTenPercentOfTheExperiment)
   // Every hand-off before the failing one stood.
   for (std::size_t k = 0; k + 1 < h.size(); ++k)
     EXPECT_FALSE(h[k].at("sph_failed").get<bool>());
-  // Within one head step of the full-domain SPH's first failing head.
-  EXPECT_LE(std::abs(dH - 0.150), 0.010 + 1e-9);
+  // Within 5 % of the full-domain SPH's failing head (issue target).
+  EXPECT_LE(std::abs(dH / 0.150 - 1), 0.05);
 }
 
 TEST(StagedCaseFile, BadStagedEntriesAreNamed)
@@ -342,6 +350,8 @@ TEST(Comparison, HoldsTheFullDomainReservoirAtTheHead)
     if (f.phase == "water" && f.box.lower[1] >= 0 && f.box.upper[0] < 0)
       {
         EXPECT_NEAR(f.box.upper[1], 0.03 + 0.15, 1e-12);
+        // a level between lattice rows is filled in part
+        EXPECT_TRUE(f.level_top);
         ++n;
       }
   EXPECT_EQ(n, 1u);

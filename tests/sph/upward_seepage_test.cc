@@ -28,6 +28,7 @@
 
 #include <cmath>
 #include <iostream>
+#include <map>
 
 using namespace seepfail::sph;
 using namespace seepfail::sph::testing;
@@ -106,7 +107,10 @@ TEST(UpwardSeepage, GroundStaysBelowAndHeavesAboveCriticalGradient)
 // disabled.  Measured at t = 0.2 s, mean rise in dp (mean soil velocity):
 // 0.9 i_cr 0.0006 (2.8e-5 m/s), 0.95 i_cr 0.027 (1.2e-3 m/s, rising from
 // 0.1 s on), 1.05 i_cr 0.092, 1.1 i_cr 0.115, 1.2 i_cr 0.16: the onset lies
-// between 0.90 and 0.95 i_cr.  At 0.95 i_cr the margin of the effective
+// between 0.90 and 0.95 i_cr.  Since the soil's continuity sees the inflow
+// layer at rest (SoilNextToTheInflowLayerKeepsItsDensity below): 0.95 i_cr
+// 0.012 dp (8.5e-4 m/s), 1.05 i_cr 0.049 dp: both sides just miss (0.01
+// and 0.05 dp).  At 0.95 i_cr the margin of the effective
 // stress, 0.05 gamma' H = 49 Pa at the base, is about four times the pore
 // pressure noise of the weakly compressible water (~1 % of rho_w g d), and
 // the top of the column, where sigma'_v goes to zero, moves first.  Above
@@ -138,4 +142,53 @@ TEST(UpwardSeepage, FilteredGroundHoldsAtNinetyFivePercentAndHeavesAbove)
   const double dp = 0.005;
   EXPECT_LT(run_upward_seepage(0.95, 0.2, 20).mean_rise, 0.01 * dp);
   EXPECT_GT(run_upward_seepage(1.2, 0.2, 20).mean_rise, 0.05 * dp);
+}
+
+// The inflow layer under the column moves with its water's inflow speed,
+// q / n; the soil sees it as a wall at rest (its continuity too).  With the
+// layer's speed in the soil's continuity equation the soil next to it was
+// compressed by a wall driven into it at the seepage speed: in a staged
+// region of the loose sheet pile (k = 1e-2 m/s) the soil density next to
+// the cut face rose 0.9 % in 0.5 s and the pore pressure of the region
+// 2-7 mm of head above the FEM's.  Here, at k = 1e-2 m/s and 0.5 i_cr
+// (inflow q / n = 11 mm/s), the soil's partial density after 0.1 s (2.2 dp
+// of inflow) must stay within 0.1 % of its start at every particle, the
+// mean within 0.02 %; closed-form: a rigid skeleton at rest has
+// d rho_s / dt = 0.
+TEST(UpwardSeepage, SoilNextToTheInflowLayerKeepsItsDensity)
+{
+  SeepageBlockOptions o;
+  o.i_over_icr = 0.5;
+  auto b       = upward_seepage_block(o, water(20.0), soil(1e-2));
+  b.prm.pore_water_filter_interval = 20;
+  Solver<2>           solver(b.prm, b.phases, std::move(b.particles));
+  std::vector<double> rho0(solver.particles().size(), 0.0);
+  for (std::size_t a = 0; a < solver.particles().size(); ++a)
+    rho0[a] = solver.particles().rho[a];
+  std::vector<std::uint32_t>      id0(solver.particles().id.begin(),
+                                 solver.particles().id.end());
+  std::map<std::uint32_t, double> rho_of_id;
+  for (std::size_t a = 0; a < rho0.size(); ++a)
+    if (solver.particles().kind[a] == ParticleKind::fluid &&
+        solver.particles().phase[a] == 1)
+      rho_of_id[id0[a]] = rho0[a];
+  solver.advance_to(0.1);
+  const auto &p     = solver.particles();
+  double      worst = 0, mean = 0, y_worst = 0;
+  long        n = 0;
+  for (std::size_t a = 0; a < p.size(); ++a)
+    if (p.kind[a] == ParticleKind::fluid && p.phase[a] == 1)
+      {
+        const double e = p.rho[a] / rho_of_id.at(p.id[a]) - 1;
+        if (std::abs(e) > worst)
+          worst = std::abs(e), y_worst = p.x[a][1];
+        mean += e;
+        ++n;
+      }
+  mean /= n;
+  std::cout << "soil on an inflow layer (k 1e-2 m/s, 0.5 i_cr), 0.1 s: "
+            << "max |rho/rho0 - 1| " << worst << " (at y = " << y_worst
+            << " m), mean " << mean << "\n";
+  EXPECT_LT(worst, 1e-3);
+  EXPECT_LT(std::abs(mean), 2e-4);
 }

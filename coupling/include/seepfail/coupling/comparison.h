@@ -45,8 +45,8 @@ namespace seepfail::coupling
     /** Held heads dH [m] for the full-domain SPH, ascending; empty: from
      *  the staged analysis's first hand-off head in steps of head_step. */
     std::vector<double> heads;
-    double              head_step    = 0.01; ///< [m]
-    unsigned            max_sph_runs = 8;    ///< full-domain holds at most
+    double              head_step    = 0.005; ///< [m] (the seed's last steps)
+    unsigned            max_sph_runs = 8;     ///< full-domain holds at most
     /** Skip the full-domain SPH (the slow part). */
     bool skip_full_domain = false;
   };

@@ -45,6 +45,16 @@ namespace seepfail::sph
     std::vector<Point3> vertices;           ///< the polygon (shape polygon)
     Point3              centre{0, 0, 0};    ///< centre (shape sphere) [m]
     double              radius = 0;         ///< radius (shape sphere) [m]
+    /** @brief Box only: its top is a free-water level that need not lie on
+     *  the lattice.  The lattice row that the top cuts at a fraction f of
+     *  its height (0 < f < 1) is filled in a fraction f of its columns,
+     *  spread evenly along x (each column's count floor((i + 1) f + 1/2) -
+     *  floor(i f + 1/2) of its lattice index i), so that the mean level of
+     *  the particles is the top; hydrostatic initialisation then starts
+     *  each column's pressure from this level.  A reservoir held between
+     *  two rows (the seed's 5 mm raising steps at dp = 10 mm, P1 2.1) needs
+     *  it. */
+    bool level_top = false;
   };
 
   /** @brief An open pressure boundary (see PressureBoundary). */
