@@ -49,6 +49,26 @@ namespace
     e.mean /= n_band;
     return e;
   }
+
+  /** Water at rest in a 2D tank L wide, dp = H / 30, filled to @p level
+   *  (a free-water level between lattice rows with @p level_top). */
+  CaseDescription
+  water_tank(const double H,
+             const double L,
+             const double level,
+             const bool   level_top)
+  {
+    CaseDescription c;
+    c.dp     = H / 30;
+    c.phases = {water(20.0)};
+    add_tank_2d(c, L, 1.5 * H);
+    FillRegion f;
+    f.box       = Box{{0, 0, 0}, {L, level, 0}};
+    f.level_top = level_top;
+    c.fills.push_back(f);
+    c.numerics.av_alpha = 0.02;
+    return c;
+  }
 } // namespace
 
 // DESIGN.md section 6: "hydrostatic tank, p = rho g d at rest, < 1 %
@@ -56,15 +76,8 @@ namespace
 // sqrt(g H) after settling.
 TEST(HydrostaticTank, PressureWithinOnePercentOfRhoGDAndSpeedsBelowOnePercent)
 {
-  const double    H = 0.1, L = 0.1;
-  CaseDescription c;
-  c.dp     = H / 30;
-  c.phases = {water(20.0)};
-  add_tank_2d(c, L, 1.5 * H);
-  FillRegion f;
-  f.box = Box{{0, 0, 0}, {L, H, 0}};
-  c.fills.push_back(f);
-  c.numerics.av_alpha = 0.02;
+  const double          H = 0.1, L = 0.1;
+  const CaseDescription c = water_tank(H, L, H, false);
   Solver<2> solver(solver_parameters<2>(c), c.phases, build_particles<2>(c));
   solver.advance_to(1.0);
 
@@ -85,18 +98,10 @@ TEST(HydrostaticTank, PressureWithinOnePercentOfRhoGDAndSpeedsBelowOnePercent)
 // lattice top, half a row lower, would be 3.3 % low at mid-depth).
 TEST(HydrostaticTank, LevelBetweenLatticeRowsGivesItsHydrostaticPressure)
 {
-  const double    H = 0.1, L = 0.1;
-  CaseDescription c;
-  c.dp     = H / 30;
-  c.phases = {water(20.0)};
-  add_tank_2d(c, L, 1.5 * H);
-  const double level = H + 0.5 * c.dp;
-  FillRegion   f;
-  f.box       = Box{{0, 0, 0}, {L, level, 0}};
-  f.level_top = true;
-  c.fills.push_back(f);
-  c.numerics.av_alpha  = 0.02;
-  const auto particles = build_particles<2>(c);
+  const double          H = 0.1, L = 0.1;
+  const double          level     = H + 0.5 * H / 30; // half a row above H
+  const CaseDescription c         = water_tank(H, L, level, true);
+  const auto            particles = build_particles<2>(c);
   // 30 columns: 30 whole rows and half of the 31st row.
   std::size_t n_fluid = 0, n_top = 0;
   for (std::size_t i = 0; i < particles.size(); ++i)
