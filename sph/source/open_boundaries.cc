@@ -6,8 +6,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace seepfail::sph
@@ -131,15 +133,18 @@ namespace seepfail::sph
           remove_particles(keep);
       }
     const std::size_t n = ps.size();
+    // Fluid that joined an outlet layer: (boundary, particle).
+    std::vector<std::pair<std::size_t, std::size_t>> joined;
     for (std::size_t i = 0; i < n; ++i)
       {
         if (ps.kind[i] == ParticleKind::wall)
           continue;
         const bool fluid = ps.kind[i] == ParticleKind::fluid;
-        for (const auto &b : prm.pressure_boundaries)
+        for (std::size_t k = 0; k < prm.pressure_boundaries.size(); ++k)
           {
-            int    axis;
-            double beyond, thickness;
+            const auto &b = prm.pressure_boundaries[k];
+            int         axis;
+            double      beyond, thickness;
             if (!beside_layer(b, ps.x[i], axis, beyond, thickness))
               continue;
             const double sgn = b.inflow_normal[axis];
@@ -155,6 +160,8 @@ namespace seepfail::sph
                     ps.kind[i] = ParticleKind::pressure;
                     ps.v[i].setZero();
                     inflow_mass[ps.phase[i]] -= ps.m[i];
+                    if (b.outflow)
+                      joined.emplace_back(k, i);
                     break;
                   }
                 continue;
@@ -185,6 +192,65 @@ namespace seepfail::sph
             break;
           }
       }
+    if (!joined.empty())
+      leave_through_outlets(joined);
+  }
+
+  template <int dim>
+  void
+  Solver<dim>::leave_through_outlets(
+    const std::vector<std::pair<std::size_t, std::size_t>> &joined)
+  {
+    // One in, one out: for each fluid particle that joined an outlet layer,
+    // the deepest layer particle of its column (lateral distance below dp / 2
+    // from it, the nearest column if none is that close) leaves the domain.
+    // The layer's particles move with the fluid velocity next to them, and
+    // those deeper than the kernel's reach (2 h = 2.6 dp, against a layer
+    // wall_layers = 3 dp thick) see no fluid and stop: without this exchange
+    // a fluid particle going back and forth across the face turned into a
+    // layer particle on each return and a new one appeared behind the face
+    // on each entry, and the layer grew without bound (a staged cut face
+    // went from 150 to 5 017 layer particles in 0.25 s, all stacked at its
+    // far side).
+    std::vector<char> keep(ps.size(), 1);
+    const double      half_dp = 0.5 * prm.dp;
+    for (const auto &[k, i] : joined)
+      {
+        const auto &b          = prm.pressure_boundaries[k];
+        std::size_t deepest    = ps.size();
+        double      best_lat   = std::numeric_limits<double>::infinity();
+        double      best_depth = std::numeric_limits<double>::infinity();
+        int         axis;
+        double      beyond_i, thickness;
+        if (!beside_layer(b, ps.x[i], axis, beyond_i, thickness))
+          continue;
+        for (std::size_t j = 0; j < ps.size(); ++j)
+          {
+            if (j == i || !keep[j] || ps.kind[j] != ParticleKind::pressure)
+              continue;
+            double beyond;
+            if (!beside_layer(b, ps.x[j], axis, beyond, thickness) ||
+                beyond >= 0 || beyond < -3 * thickness)
+              continue;
+            double lat = 0;
+            for (int d = 0; d < dim; ++d)
+              if (d != axis)
+                lat = std::max(lat, std::abs(ps.x[j][d] - ps.x[i][d]));
+            // The column: laterally within dp / 2; among those the deepest.
+            // Outside it, the nearest column counts.
+            const double lat_key = std::max(lat, half_dp);
+            if (lat_key < best_lat ||
+                (lat_key == best_lat && beyond < best_depth))
+              {
+                best_lat   = lat_key;
+                best_depth = beyond;
+                deepest    = j;
+              }
+          }
+        if (deepest < ps.size())
+          keep[deepest] = 0;
+      }
+    remove_particles(keep);
   }
 
   template <int dim>
@@ -193,11 +259,14 @@ namespace seepfail::sph
   {
     const auto              &bs = prm.pressure_boundaries;
     std::vector<std::size_t> count(bs.size(), 0);
+    // A particle new behind an entering one lies at the box's far face, to
+    // round-off on either side of it: the box is widened by dp / 100.
+    const double tol = 0.01 * prm.dp;
     for (std::size_t i = 0; i < ps.size(); ++i)
       if (ps.kind[i] == ParticleKind::pressure)
         for (std::size_t k = 0; k < bs.size(); ++k)
-          if ((ps.x[i].array() >= bs[k].lower.array()).all() &&
-              (ps.x[i].array() <= bs[k].upper.array()).all())
+          if ((ps.x[i].array() >= bs[k].lower.array() - tol).all() &&
+              (ps.x[i].array() <= bs[k].upper.array() + tol).all())
             {
               ++count[k];
               break;
@@ -208,14 +277,19 @@ namespace seepfail::sph
         return;
       }
     for (std::size_t k = 0; k < bs.size(); ++k)
-      if (bs[k].inflow_normal.squaredNorm() > 0 && !bs[k].outflow &&
+      if (bs[k].inflow_normal.squaredNorm() > 0 &&
           count[k] > 2 * layer_count0[k] + 8)
         fail("the open layer of pressure boundary " + std::to_string(k) +
                " (0-based) holds " + std::to_string(count[k]) + " particles, " +
-               std::to_string(layer_count0[k]) +
-               " at the start: fluid flowing back into an inflow-only layer "
-               "joins it and packs it; end the boundary's item with "
-               "'; outflow' to let the fluid leave through it",
+               std::to_string(layer_count0[k]) + " at the start: " +
+               (bs[k].outflow
+                  ? std::string("an outlet's layer keeps its count (one "
+                                "particle leaves for each that joins); "
+                                "this is a defect of the solver")
+                  : std::string(
+                      "fluid flowing back into an inflow-only layer "
+                      "joins it and packs it; end the boundary's item with "
+                      "'; outflow' to let the fluid leave through it")),
              ps.size());
   }
 
@@ -225,6 +299,8 @@ namespace seepfail::sph
     const;                                                                  \
   template void Solver<D>::remove_particles(const std::vector<char> &);     \
   template void Solver<D>::open_boundaries();                               \
+  template void Solver<D>::leave_through_outlets(                           \
+    const std::vector<std::pair<std::size_t, std::size_t>> &);              \
   template void Solver<D>::check_layer_packing();
   SEEPFAIL_OPEN_BOUNDARIES_INSTANTIATE(2)
   SEEPFAIL_OPEN_BOUNDARIES_INSTANTIATE(3)

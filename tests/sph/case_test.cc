@@ -307,3 +307,48 @@ TEST(PressureBoundary, AnInflowOnlyLayerThatPacksStopsTheRunAnOutletDoesNot)
   EXPECT_NE(packed.find("'; outflow'"), std::string::npos) << packed;
   EXPECT_EQ(run(true), "");
 }
+
+// An outlet keeps its layer's count: each fluid particle that joins the
+// layer sends the deepest layer particle of its column out of the domain.
+// The 50 mm column on a layer that holds p = 0 at its face falls freely
+// (no pressure holds it up): after t = 0.05 s the water out is g t^2 / 2
+// = 12.3 mm of the column's H = 50 mm (24.5 %).  Its mass balance is exact
+// (the mass that left is taken from the inflow count), and the layer holds
+// its first count of particles to within one row (20 particles).  Before,
+// the layer's particles deeper than the kernel's reach, which see no fluid
+// and stop, stayed, and the layer grew by one particle for each that went
+// out (measured: 60 -> 158 particles, the same 24.5 % out).  The fluid's
+// mean speed, printed, is -0.455 m/s against -g t = -0.49 (the no-slip
+// side walls and the artificial viscosity hold it back), the same before and
+// after.
+TEST(PressureBoundary, AnOutletKeepsItsCountAndTheColumnFallsFreely)
+{
+  const auto   c = column_on_layer(0.0, true, true);
+  Solver<2>    s(solver_parameters<2>(c), c.phases, build_particles<2>(c));
+  const double m0    = s.diagnostics().phase_mass[0];
+  auto         layer = [&] {
+    std::size_t n = 0;
+    for (std::size_t i = 0; i < s.particles().size(); ++i)
+      n += s.particles().kind[i] == ParticleKind::pressure;
+    return n;
+  };
+  const std::size_t n0 = layer();
+  const double      t  = 0.05;
+  s.advance_to(t);
+  const auto d = s.diagnostics();
+  double     m = 0, mv = 0;
+  for (std::size_t i = 0; i < s.particles().size(); ++i)
+    if (s.particles().kind[i] == ParticleKind::fluid)
+      {
+        m += s.particles().m[i];
+        mv += s.particles().m[i] * s.particles().v[i][1];
+      }
+  std::cout << "outlet: layer " << n0 << " -> " << layer() << " particles, "
+            << 100 * (m0 - d.phase_mass[0]) / m0 << " % of the water out, "
+            << "mean v " << mv / m << " m/s (free fall " << -9.81 * t << ")\n";
+  EXPECT_NEAR(d.phase_mass[0] - d.inflow_mass[0], m0, 1e-12 * m0);
+  const double out = (m0 - d.phase_mass[0]) / m0, H = 0.05;
+  EXPECT_NEAR(out / (0.5 * 9.81 * t * t / H), 1.0, 0.05);
+  EXPECT_LE(layer(), n0 + 20);
+  EXPECT_GE(layer(), n0 - 20);
+}

@@ -14,6 +14,7 @@
 #include <functional>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace seepfail::sph
@@ -391,6 +392,12 @@ namespace seepfail::sph
     check_state(const char *stage) const;
     void
     open_boundaries();
+    /** For each (boundary, particle) of @p joined, a fluid particle that
+     *  joined an outlet layer, the deepest layer particle of its column
+     *  leaves (open_boundaries.cc). */
+    void
+    leave_through_outlets(
+      const std::vector<std::pair<std::size_t, std::size_t>> &joined);
     /** Release the rows of rain due in this step (rainfall.cc). */
     void
     rainfall(double step_dt);
