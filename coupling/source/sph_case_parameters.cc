@@ -434,6 +434,15 @@ namespace seepfail::coupling
                       "that holds a slope's base; false: friction-free "
                       "mirror walls (the layers of pressure boundaries are "
                       "friction-free either way).");
+    prm.declare_entry("Soil wall friction coefficient",
+                      "0",
+                      Double(0),
+                      "tan delta of the walls for the soil (Coulomb: a wall "
+                      "carries the soil's shear up to tan delta times the "
+                      "soil's normal stress on it, and the soil slips along "
+                      "it beyond), e.g. 2/3 tan phi for a steel sheet pile; "
+                      "0 = friction-free mirror walls.  Rough soil walls = "
+                      "true overrides it (no slip) [-].");
     prm.leave_subsection();
 
     prm.enter_subsection("Failure monitor");
@@ -752,7 +761,8 @@ namespace seepfail::coupling
       static_cast<unsigned>(prm.get_integer("Soil stress filter interval"));
     n.pore_water_filter_interval =
       static_cast<unsigned>(prm.get_integer("Pore water filter interval"));
-    n.rough_soil_walls = prm.get_bool("Rough soil walls");
+    n.rough_soil_walls   = prm.get_bool("Rough soil walls");
+    n.soil_wall_friction = prm.get_double("Soil wall friction coefficient");
     prm.leave_subsection();
 
     prm.enter_subsection("Failure monitor");

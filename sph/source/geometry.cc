@@ -527,6 +527,7 @@ namespace seepfail::sph
     p.stress_filter_interval          = n.soil_stress_filter_interval;
     p.pore_water_filter_interval      = n.pore_water_filter_interval;
     p.rough_soil_walls                = n.rough_soil_walls;
+    p.soil_wall_friction              = n.soil_wall_friction;
     for (const auto &b : c.pressure_boundaries)
       {
         PressureBoundary<dim> pbnd;

@@ -278,10 +278,16 @@ namespace seepfail::sph
                 const double d_a = std::max(rij.dot(nB) - ps.depth[j], dmin);
                 const double beta =
                   std::min(prm.beta_max, 1.0 + ps.depth[j] / d_a);
-                // Rough wall: no slip (P3 eq. 2.7.1); else only the normal
-                // part (friction-free).
-                viB = rough_wall(j) ? Vec<dim>(beta * vi)
-                                    : Vec<dim>(beta * vi.dot(nB) * nB);
+                // Rough wall: no slip (P3 eq. 2.7.1); friction-free: only
+                // the normal part; Coulomb: the soil slips by 1 - lambda of
+                // its tangential speed.
+                const double lambda = wall_shear_fraction(
+                  j,
+                  Eigen::Matrix<double, dim, dim>(
+                    ps.stress[i].template topLeftCorner<dim, dim>()),
+                  nB);
+                const Vec<dim> vn = vi.dot(nB) * nB;
+                viB               = beta * (vn + lambda * (vi - vn));
               }
             L -= Vj * viB * grad.transpose();
             p_num += Vj * ps.p[j] * w;
@@ -549,13 +555,13 @@ namespace seepfail::sph
             // pressure boundary keep the mirror sigma_i: continued there,
             // the Darcy column's seepage went from -1.7 % to +7.8 % off k i
             // with ten times the soil's velocity noise.
-            const Vec<dim> nB    = ps.normal[j];
-            const bool     rough = rough_wall(j);
-            // A rough wall keeps the shear: no reflection.
-            const Mat R  = rough
-                             ? Mat(Mat::Identity())
-                             : Mat(Mat::Identity() - 2.0 * nB * nB.transpose());
-            Mat       sw = si;
+            const Vec<dim> nB = ps.normal[j];
+            // A rough wall keeps the shear (no reflection), a friction-free
+            // one reflects it; a Coulomb wall keeps the fraction lambda of
+            // it (wall_shear_fraction).
+            const double lambda = wall_shear_fraction(j, si, nB);
+            const Mat    R      = Mat::Identity() - 2.0 * nB * nB.transpose();
+            Mat          sw     = si;
             // Continued also into a side layer (a pressure boundary with a
             // horizontal normal, the cut face of a staged hand-off region):
             // there the mirror sigma_i misses the geostatic gradient as a
@@ -568,15 +574,16 @@ namespace seepfail::sph
             // a tank wall) the continued field turns tensile: there is no
             // soil there, and the wall particle is left out as empty space.
             if (sw.trace() < 0)
-              acc += Vj * (si + R * sw * R) / rhoi * grad;
+              acc += Vj * (si + lambda * sw + (1.0 - lambda) * (R * sw * R)) /
+                     rhoi * grad;
             Vec<dim> viB = vi;
             if (nB.squaredNorm() > 0)
               {
                 const double d_a = std::max(rij.dot(nB) - ps.depth[j], dmin);
                 const double beta =
                   std::min(prm.beta_max, 1.0 + ps.depth[j] / d_a);
-                viB = rough ? Vec<dim>(beta * vi)
-                            : Vec<dim>(beta * vi.dot(nB) * nB);
+                const Vec<dim> vn = vi.dot(nB) * nB;
+                viB               = beta * (vn + lambda * (vi - vn));
               }
             acc -= rhoi * Vj * av.pi(viB.dot(rij), r2, h0, ci, rhoi) * grad;
             gp += Vj * (ps.p[j] - pi) * grad;

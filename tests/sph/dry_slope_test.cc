@@ -126,3 +126,103 @@ TEST(DrySlope, StandsBelowAndSlidesAboveTheFrictionAngle)
       EXPECT_GT(slides.mean_face_displacement, 1.0 * dp) << tan_phi;
     }
 }
+
+namespace
+{
+  /** Mean displacement and velocity along the floor of a dry soil block on
+   *  a floor tilted by tan(theta) = @p tan_theta (gravity turned instead),
+   *  with the floor's Coulomb friction @p tan_delta, after @p t_end. */
+  struct BlockResult
+  {
+    double displacement = 0; ///< mean along the floor [m]
+    double velocity     = 0; ///< mean along the floor [m/s]
+  };
+
+  BlockResult
+  run_block(const double tan_theta, const double tan_delta, const double t_end)
+  {
+    // A low trapezoid 200 mm long and 20 mm high with 1:5 ends, so that
+    // neither end slumps under the turned gravity (tan phi = 1: its
+    // steeper end stands at 28 deg to the turned vertical, well below 45).
+    const double    L = 0.6, H = 0.02, x0 = 0.05, len = 0.2, run = 5 * H;
+    CaseDescription c;
+    c.dp           = 0.005;
+    auto s         = soil(1e-4);
+    s.soil.E0      = 15e6;
+    s.soil.tan_phi = 1.0;
+    c.phases       = {s};
+    add_tank_2d(c, L, 0.1);
+    FillRegion f;
+    f.phase    = "soil";
+    f.shape    = FillRegion::Shape::polygon;
+    f.vertices = {{x0, 0, 0},
+                  {x0 + len, 0, 0},
+                  {x0 + len - run, H, 0},
+                  {x0 + run, H, 0}};
+    c.fills.push_back(f);
+    const double theta = std::atan(tan_theta);
+    c.gravity          = {9.81 * std::sin(theta), -9.81 * std::cos(theta), 0};
+    c.numerics.soil_wall_friction = tan_delta;
+    auto        ps                = build_particles<2>(c);
+    double      xm0               = 0;
+    std::size_t ns                = 0;
+    for (std::size_t i = 0; i < ps.size(); ++i)
+      if (ps.kind[i] == ParticleKind::fluid)
+        {
+          xm0 += ps.x[i][0];
+          ++ns;
+        }
+    Solver<2> solver(solver_parameters<2>(c), c.phases, ps);
+    solver.advance_to(t_end);
+    BlockResult r;
+    const auto &p  = solver.particles();
+    double      xm = 0;
+    for (std::size_t i = 0; i < p.size(); ++i)
+      if (p.kind[i] == ParticleKind::fluid)
+        {
+          xm += p.x[i][0];
+          r.velocity += p.v[i][0];
+        }
+    r.displacement = (xm - xm0) / ns;
+    r.velocity /= ns;
+    std::cout << "block on a floor tilted by tan(theta) = " << tan_theta
+              << ", tan(delta) = " << tan_delta << ", t = " << t_end
+              << " s: mean displacement " << 1000 * r.displacement
+              << " mm, mean velocity " << r.velocity << " m/s (rigid block "
+              << 9.81 *
+                   std::max(0.0,
+                            std::sin(theta) - tan_delta * std::cos(theta)) *
+                   t_end
+              << " m/s)\n";
+    return r;
+  }
+} // namespace
+
+// Coulomb friction of a wall for the soil (SolverParameters::
+// soil_wall_friction, tan delta): a rigid block on a plane tilted by theta
+// slides with a = g (sin theta - tan delta cos theta) when tan delta <
+// tan theta and stays at rest otherwise (Coulomb's law of friction; e.g.
+// Meriam & Kraige, Engineering Mechanics: Dynamics, ch. 3).  A soil block
+// stronger than its base (tan phi = 1 > tan delta) slides on the base as a
+// rigid block: its mean speed after 0.1 s within 5 % of a t, for tan theta
+// = 0.3 with tan delta = 0.15 and 0 (friction-free); with tan delta = 0.4
+// it stays (mean displacement below 1 % of the friction-free block's).
+// Measured (dp = 5 mm): tan delta 0: 0.2823 m/s against 0.2819 (+0.2 %),
+// 14.1 mm; 0.15: 0.1376 against 0.1409 (-2.3 %); 0.4: 0.042 mm (0.3 %).
+TEST(WallFriction, BlockSlidesWithCoulombsAccelerationOrStays)
+{
+  const double tan_theta = 0.3, t = 0.1, g = 9.81;
+  const double theta = std::atan(tan_theta);
+  double       free  = 0;
+  for (const double tan_delta : {0.0, 0.15})
+    {
+      const auto   r = run_block(tan_theta, tan_delta, t);
+      const double v = g * (std::sin(theta) - tan_delta * std::cos(theta)) * t;
+      EXPECT_NEAR(r.velocity / v, 1.0, 0.05) << tan_delta;
+      if (tan_delta == 0.0)
+        free = r.displacement;
+    }
+  const auto held = run_block(tan_theta, 0.4, t);
+  EXPECT_GT(free, 0.0);
+  EXPECT_LT(std::abs(held.displacement), 0.01 * free);
+}

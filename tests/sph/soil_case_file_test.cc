@@ -347,6 +347,23 @@ TEST(SoilCaseFile, RoughSoilWalls)
   EXPECT_TRUE(solver_parameters<2>(rough.sph()).rough_soil_walls);
 }
 
+// 'Numerics/Soil wall friction coefficient' (tan delta) reaches the solver
+// (0, friction-free, by default); a negative one is refused naming it.
+TEST(SoilCaseFile, SoilWallFrictionCoefficient)
+{
+  const seepfail::coupling::Case plain(write_case("smooth.prm", column_case()));
+  EXPECT_EQ(solver_parameters<2>(plain.sph()).soil_wall_friction, 0.0);
+  const std::string numerics =
+    "  subsection Numerics\n    set Soil wall friction coefficient = ";
+  const seepfail::coupling::Case coulomb(
+    write_case("coulomb.prm", column_case("", numerics + "0.32\n  end\n")));
+  EXPECT_EQ(coulomb.sph().numerics.soil_wall_friction, 0.32);
+  EXPECT_EQ(solver_parameters<2>(coulomb.sph()).soil_wall_friction, 0.32);
+  const auto m = error_of(
+    write_case("bad_delta.prm", column_case("", numerics + "-0.1\n  end\n")));
+  EXPECT_NE(m.find("Soil wall friction coefficient"), std::string::npos) << m;
+}
+
 // The dike entries: an outlet layer ('outflow'), refused with 'closed'; the
 // crest monitor's ranges are read and checked (a reversed footprint, a
 // crest outside it) naming the entry.

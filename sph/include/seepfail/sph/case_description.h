@@ -134,6 +134,9 @@ namespace seepfail::sph
     /** Tank walls rough for the soil (SolverParameters::
      *  rough_soil_walls). */
     bool rough_soil_walls = false;
+    /** Coulomb friction coefficient tan delta of the walls for the soil
+     *  (SolverParameters::soil_wall_friction). */
+    double soil_wall_friction = 0.0;
   };
 
   /**

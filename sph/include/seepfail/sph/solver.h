@@ -164,6 +164,14 @@ namespace seepfail::sph
      *  friction angle = phi).  false: friction-free mirror walls.  The
      *  layers of pressure boundaries stay friction-free. */
     bool rough_soil_walls = false;
+    /** Coulomb friction of the walls for the soil, tan delta [-] (0 =
+     *  friction-free; rough_soil_walls overrides it): a wall particle
+     *  carries the fraction lambda = min(1, tan delta |sigma_n| / |tau|) of
+     *  the shear of the soil particle beside it (sigma_n, tau: the normal
+     *  and shear traction of that particle's stress on the wall's plane),
+     *  and lets the soil slip along it by 1 - lambda of its tangential
+     *  speed (soil_coupling.cc). */
+    double soil_wall_friction = 0.0;
     /** Whether the layers of pressure boundaries that feed a soil (pore
      *  fraction below 1) are rough for the soil: the cut faces of a staged
      *  hand-off region, beyond which the ground continues and carries
@@ -418,6 +426,29 @@ namespace seepfail::sph
       return (prm.rough_soil_walls && ps.kind[j] == ParticleKind::wall) ||
              (prm.rough_soil_layers && ps.kind[j] == ParticleKind::pressure &&
               ps.porosity[j] < 1.0);
+    }
+    /** The fraction of the soil's shear that wall particle @p j with
+     *  normal @p nB carries for a soil particle with stress @p s (1: rough,
+     *  0: friction-free; between them Coulomb's tan delta,
+     *  SolverParameters::soil_wall_friction). */
+    template <class Stress>
+    double
+    wall_shear_fraction(const std::size_t j,
+                        const Stress     &s,
+                        const Vec<dim>   &nB) const
+    {
+      if (rough_wall(j))
+        return 1.0;
+      if (prm.soil_wall_friction <= 0 || ps.kind[j] != ParticleKind::wall ||
+          nB.squaredNorm() == 0)
+        return 0.0;
+      const Vec<dim> t   = s * nB;    // traction on the wall's plane
+      const double   sn  = nB.dot(t); // normal part, compression < 0
+      const double   tau = (t - sn * nB).norm();
+      if (sn >= 0)
+        return 0.0; // no contact pressure: no friction
+      const double limit = prm.soil_wall_friction * -sn;
+      return tau <= limit ? 1.0 : limit / tau;
     }
     [[noreturn]] void
     fail(const std::string &what, std::size_t particle) const;
