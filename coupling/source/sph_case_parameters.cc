@@ -440,7 +440,7 @@ namespace seepfail::coupling
                       "tan delta of the walls for the soil (Coulomb: a wall "
                       "carries the soil's shear up to tan delta times the "
                       "soil's normal stress on it, and the soil slips along "
-                      "it beyond), e.g. 2/3 tan phi for a steel sheet pile; "
+                      "it beyond), e.g. tan(2/3 phi) for a steel sheet pile; "
                       "0 = friction-free mirror walls.  Rough soil walls = "
                       "true overrides it (no slip) [-].");
     prm.leave_subsection();
