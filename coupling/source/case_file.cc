@@ -351,6 +351,9 @@ namespace seepfail::coupling
               fem_parameters.validate();
               sph_description = parse_sph_parameters(prm, directory, true);
               staged_parameters.parse_parameters(prm);
+              bubble_field_settings = fem::parse_bubble_field_settings(prm);
+              if (bubble_field_settings.enabled)
+                air_bubble_parameters = fem::parse_air_bubble_parameters(prm);
               break;
             case AnalysisKind::holding:
               air_bubble_parameters = fem::parse_air_bubble_parameters(prm);
@@ -391,7 +394,13 @@ namespace seepfail::coupling
           fem::run_holding_test_case(c.holding_test(), c.air_bubbles(), run);
           break;
         case AnalysisKind::staged:
-          run_staged_analysis(c.fem(), c.sph(), c.staged(), run, communicator);
+          run_staged_analysis(c.fem(),
+                              c.sph(),
+                              c.staged(),
+                              run,
+                              communicator,
+                              c.air_bubbles(),
+                              c.bubble_field());
           break;
       }
   }

@@ -100,6 +100,14 @@ namespace seepfail::coupling
     }
   } // namespace
 
+  bool
+  HandOffGas::any() const
+  {
+    return std::any_of(air_content.begin(), air_content.end(), [](double a) {
+      return a > 0;
+    });
+  }
+
   double
   kozeny_carman_ratio(const double e, const double e0)
   {
@@ -111,10 +119,21 @@ namespace seepfail::coupling
                        const fem::SeepageParameters  &fem,
                        const StagedParameters        &staged,
                        const double                   prism_fs,
-                       HandOffRegion                 &region)
+                       HandOffRegion                 &region,
+                       const HandOffGas              *gas)
   {
     const auto &dh = problem.get_dof_handler();
-    const auto  fs = local_safety_factors(problem);
+    auto        fs = local_safety_factors(problem);
+    // With bubbles: i_cr(e) = (G_s - 1) / (1 + e), e = (n0 + a) / (1 - n0 -
+    // a) (P1 eq. 2.5.1), so FS scales by (1 + e0) / (1 + e) = 1 - n0 - a over
+    // 1 - n0.
+    if (gas && gas->any())
+      for (const auto &cell : dh.active_cell_iterators())
+        {
+          const auto   k  = cell->active_cell_index();
+          const double n0 = problem.soil(cell->material_id()).porosity;
+          fs[k] *= std::max(1e-6, 1.0 - n0 - gas->air(k)) / (1.0 - n0);
+        }
 
     // Cells below the threshold, grouped into connected areas (cells that
     // share a vertex).
@@ -304,7 +323,8 @@ namespace seepfail::coupling
                 const fem::SeepageParameters  &fem,
                 const sph::CaseDescription    &sph_case,
                 const StagedParameters        &staged,
-                const HandOffRegion           &region)
+                const HandOffRegion           &region,
+                const HandOffGas              *gas)
   {
     if (sph_case.dim != 2)
       throw std::runtime_error("staged hand-off: the SPH must be 2D");
@@ -644,6 +664,88 @@ namespace seepfail::coupling
     s.phases    = c.phases;
     s.particles = sph::build_particles<2>(c);
 
+    // The FEM's gas on the particle lattice (x0 + (i + 1/2) dp, z0 + (j +
+    // 1/2) dp): air content a and Young-Laplace excess per lattice site.
+    const bool          with_gas = gas && gas->any();
+    std::vector<double> a_site, excess_site;
+    int                 air_phase = -1;
+    const auto          site_of   = [&](const double x, const double z) {
+      const long i = std::lround(std::floor((x - x0) / dp));
+      const long j = std::lround(std::floor((z - z0) / dp));
+      return i >= 0 && i < nx && j >= 0 && j < nz ? i + nx * j : -1L;
+    };
+    if (with_gas)
+      {
+        for (std::size_t k = 0; k < c.phases.size(); ++k)
+          if (c.phases[k].model == sph::PhaseModel::ideal_gas)
+            air_phase = static_cast<int>(k);
+        if (air_phase < 0)
+          throw std::runtime_error(
+            "staged hand-off: the FEM's bubble field holds gas but the SPH "
+            "has no gas phase (subsection SPH / Air)");
+        a_site.assign(nx * nz, 0.0);
+        excess_site.assign(nx * nz, 0.0);
+        const auto sites = seed_lattice<2>(
+          problem.get_mapping(),
+          dh,
+          [&](const auto &cell) {
+            const auto bb = cell->bounding_box();
+            return bb.upper_bound(0) >= x0 && bb.lower_bound(0) <= x1 &&
+                   bb.upper_bound(1) >= z0 && bb.lower_bound(1) <= zg;
+          },
+          dp,
+          dealii::Point<2>(x0, z0));
+        for (std::size_t q = 0; q < sites.size(); ++q)
+          {
+            const long L = site_of(sites.position[q][0], sites.position[q][1]);
+            if (L < 0)
+              continue;
+            const auto k = sites.cell[q]->active_cell_index();
+            a_site[L]    = std::clamp(gas->air(k), 0.0, 0.9 * (1.0 - n));
+            excess_site[L] =
+              k < gas->excess_pressure.size() ? gas->excess_pressure[k] : 0.0;
+          }
+      }
+    // Gas particles: a fraction S_a = a / (n0 + a) of the pore particles,
+    // chosen by error diffusion in lattice order (the count is the gas
+    // volume to within one particle, spread as a is; a cell smaller than
+    // the spacing holds no whole particle, so the carry runs on); the
+    // cell's soil and pore particles take the porosity n0 + a, the soil the
+    // grain mass (1 - n0 - a) rho_s dp^2 (the gas took the place of soil,
+    // P1 2.5).
+    if (with_gas)
+      {
+        auto                 &ps  = s.particles;
+        const double          vol = dp * dp;
+        double acc = 0; // error diffusion over the lattice order
+        for (std::size_t i = 0; i < ps.size(); ++i)
+          {
+            if (ps.kind[i] != sph::ParticleKind::fluid || ps.x[i][1] > zg)
+              continue;
+            const long L = site_of(ps.x[i][0], ps.x[i][1]);
+            if (L < 0 || !(a_site[L] > 0))
+              continue;
+            const double nc = n + a_site[L];
+            if (ps.phase[i] == soil_phase)
+              {
+                ps.porosity[i] = nc;
+                ps.rho[i]      = (1.0 - nc) * sph.rho0;
+                ps.m[i]        = ps.rho[i] * vol;
+                continue;
+              }
+            if (ps.phase[i] != water)
+              continue;
+            ps.porosity[i] = nc;
+            ps.m[i]        = nc * wph.rho0 * vol;
+            acc += a_site[L] / nc;
+            if (acc >= 0.5)
+              {
+                acc -= 1.0;
+                ps.phase[i] = static_cast<std::uint8_t>(air_phase);
+              }
+          }
+      }
+
     // The state: pore water at rho_w g psi (FEM) or hydrostatic below each
     // column's level (Initial pore pressure), free water hydrostatic below
     // its level, the soil at the geostatic effective stress sigma'_v =
@@ -655,6 +757,24 @@ namespace seepfail::coupling
     const double K0 = 1.0 - std::sin(std::atan(sph.soil.tan_phi));
     const double gamma_b =
       (1.0 - n) * (soil.specific_gravity - 1.0) * rw * g_earth;
+    std::vector<double> sv_site;
+    if (with_gas)
+      {
+        sv_site.assign(nx * nz, 0.0);
+        const double gw = rw * g_earth;
+        for (long i = 0; i < nx; ++i)
+          {
+            double above = 0; // the rows above row j
+            for (long j = nz - 1; j >= 0; --j)
+              {
+                const double a = a_site[i + nx * j];
+                const double gb =
+                  ((1.0 - n - a) * (soil.specific_gravity - 1.0) - a) * gw;
+                sv_site[i + nx * j] = std::max(0.0, above + 0.5 * gb * dp);
+                above += gb * dp;
+              }
+          }
+      }
     auto column_of = [&](const double x) {
       return std::clamp<long>(std::lround(std::floor((x - x0) / dp)),
                               0,
@@ -683,7 +803,9 @@ namespace seepfail::coupling
             continue;
           }
         const bool soil_particle = ps.phase[i] == soil_phase;
-        if (!soil_particle && ps.phase[i] != water)
+        const bool gas_particle  = air_phase >= 0 && ps.phase[i] == air_phase &&
+                                  z <= zg && site_of(x, z) >= 0;
+        if (!soil_particle && ps.phase[i] != water && !gas_particle)
           continue;
         const long col = column_of(x);
         if (z > zg)
@@ -700,6 +822,19 @@ namespace seepfail::coupling
         const double u = staged.initial_pore_pressure == "fem"
                            ? rw * g_earth * std::max(psi, 0.0)
                            : rw * g_earth * (zg + water_depth[col] - z);
+        if (gas_particle)
+          {
+            // The bubbles' gas pressure (Young-Laplace, P1 eq. 5.1.1); the
+            // SPH resolves no interface inside a particle, so the excess
+            // 2 S_t / R_b (~0.1-0.3 kPa) relaxes by a volume change of
+            // excess / B ~ 0.1-0.2 % (B = 1.4 p0).
+            const double ua  = u + excess_site[site_of(x, z)];
+            const auto  &aph = c.phases[air_phase];
+            ps.rho[i]        = ps.porosity[i] * aph.density(ua, pb);
+            ps.m[i]          = ps.rho[i] * dp * dp;
+            ps.p[i]          = ua;
+            continue;
+          }
         if (!soil_particle)
           {
             ps.rho[i] = ps.porosity[i] * wph.density(u, pb);
@@ -707,8 +842,10 @@ namespace seepfail::coupling
             continue;
           }
         // Geostatic: the buoyant weight of the soil above, without the
-        // seepage force (see the comment above).
-        const double sv    = std::max(0.0, gamma_b * (zg - z));
+        // seepage force (see the comment above); with gas, the buoyant
+        // weight of each row above, ((1 - n0 - a)(G_s - 1) - a) gamma_w.
+        const double sv =
+          with_gas ? sv_site[site_of(x, z)] : std::max(0.0, gamma_b * (zg - z));
         ps.stress[i]       = -K0 * sv * sph::Tensor3::Identity();
         ps.stress[i](1, 1) = -sv;
       }
@@ -725,6 +862,8 @@ namespace seepfail::coupling
         else if (ps.phase[i] == water)
           (ps.x[i][1] > zg ? ms.free_water_particles
                            : ms.pore_water_particles) += ps.m[i];
+        else if (ps.phase[i] == air_phase)
+          ms.gas_particles += ps.m[i] / ps.rho[i] * ps.porosity[i];
       }
     const double sub  = dp / 8;
     const auto   fine = seed_lattice<2>(
@@ -754,9 +893,15 @@ namespace seepfail::coupling
             ms.wall_volume += fine.volume[k];
             continue;
           }
-        const auto &sk = problem.soil(fine.cell[k]->material_id());
+        const auto  &sk = problem.soil(fine.cell[k]->material_id());
+        const double ak =
+          with_gas ? std::clamp(gas->air(fine.cell[k]->active_cell_index()),
+                                0.0,
+                                0.9 * (1.0 - sk.porosity))
+                   : 0.0;
+        ms.gas_mesh += ak * fine.volume[k];
         ms.soil_mesh +=
-          (1.0 - sk.porosity) * sk.specific_gravity * rw * fine.volume[k];
+          (1.0 - sk.porosity - ak) * sk.specific_gravity * rw * fine.volume[k];
         ms.pore_water_mesh +=
           sk.water_content(psi_fine[k]) * rw * fine.volume[k];
       }

@@ -54,8 +54,22 @@ namespace seepfail::coupling
               p[d] = origin[d] + (k[d] + 0.5) * dp;
             if (taken.count(k) == 0)
               {
-                const auto unit = mapping.transform_real_to_unit_cell(cell, p);
-                if (dealii::GeometryInfo<dim>::is_inside_unit_cell(unit, 1e-12))
+                // A point of the bounding box outside a distorted cell may
+                // have no inverse image: it is not in this cell.
+                dealii::Point<dim> unit;
+                bool               mapped = true;
+                try
+                  {
+                    unit = mapping.transform_real_to_unit_cell(cell, p);
+                  }
+                catch (
+                  const typename dealii::Mapping<dim>::ExcTransformationFailed
+                    &)
+                  {
+                    mapped = false;
+                  }
+                if (mapped &&
+                    dealii::GeometryInfo<dim>::is_inside_unit_cell(unit, 1e-12))
                   {
                     taken.insert(k);
                     seeded.position.push_back(p);

@@ -4,6 +4,7 @@
 #include <seepfail/common/progress.h>
 #include <seepfail/coupling/particle_mesh_transfer.h>
 #include <seepfail/coupling/staged_analysis.h>
+#include <seepfail/fem/bubble_field.h>
 #include <seepfail/fem/seepage_output.h>
 #include <seepfail/sph/failure_monitor.h>
 #include <seepfail/sph/output.h>
@@ -21,6 +22,7 @@
 #include <iostream>
 #include <limits>
 #include <map>
+#include <memory>
 #include <sstream>
 #include <stdexcept>
 
@@ -363,11 +365,13 @@ namespace seepfail::coupling
   } // namespace
 
   void
-  run_staged_analysis(const fem::SeepageParameters &fem,
-                      const sph::CaseDescription   &sph_case,
-                      const StagedParameters       &staged,
-                      RunDirectory                 &run,
-                      MPI_Comm                      comm)
+  run_staged_analysis(const fem::SeepageParameters   &fem,
+                      const sph::CaseDescription     &sph_case,
+                      const StagedParameters         &staged,
+                      RunDirectory                   &run,
+                      MPI_Comm                        comm,
+                      const fem::AirBubbleParameters &bubbles,
+                      const fem::BubbleFieldSettings &bubble_settings)
   {
     if (fem.dim != 2 || sph_case.dim != 2)
       throw std::runtime_error(
@@ -404,6 +408,16 @@ namespace seepfail::coupling
     output.add_cell_field("sph_effective_stress_zz", stress_zz);
     output.add_cell_field("sph_effective_stress_xz", stress_xz);
     output.add_cell_field("conductivity_factor", k_factor);
+    // The slow air-bubble model on the cells (fem/bubble_field.h): its gas
+    // lowers the critical gradient the criterion sees and is seeded as SPH
+    // air particles at each hand-off.
+    std::unique_ptr<fem::BubbleField<2>> bubble_field;
+    if (bubble_settings.enabled)
+      bubble_field = std::make_unique<fem::BubbleField<2>>(problem,
+                                                           bubbles,
+                                                           bubble_settings,
+                                                           run,
+                                                           output);
 
     CsvTable table(run.file("staged_handoffs.csv"),
                    {"handoff",
@@ -420,6 +434,8 @@ namespace seepfail::coupling
                     "pressure_segments",
                     "soil_mass_error",
                     "water_mass_error",
+                    "gas_volume_mesh_m2",
+                    "gas_volume_particles_m2",
                     "sph_upstream_level_m",
                     "sph_tailwater_level_m",
                     "sph_failed",
@@ -451,11 +467,26 @@ namespace seepfail::coupling
           (!(dh > 0) && staged.criterion != "time") ||
           dh < last_standing + staged.head_increment - 1e-12)
         return;
-      const double  prism_fs = fem.post.prism
-                                 ? output.terzaghi_prism().safety_factor
-                                 : std::numeric_limits<double>::infinity();
+      double     prism_fs = fem.post.prism
+                              ? output.terzaghi_prism().safety_factor
+                              : std::numeric_limits<double>::infinity();
+      HandOffGas gas;
+      if (bubble_field)
+        {
+          bubble_field->gas_by_cell(gas.air_content, gas.excess_pressure);
+          // Terzaghi's prism FS is i_cr D / (mean head loss over D) for the
+          // plain prism, so with bubbles it scales by the D x D square's
+          // i_cr(e) over the bubble-free i_cr (P1 eq. 2.5.1).
+          const auto sq = bubble_field->square();
+          if (sq.found && std::isfinite(prism_fs))
+            {
+              const auto &soil0 = problem.soil(
+                problem.get_dof_handler().begin_active()->material_id());
+              prism_fs *= sq.i_cr / soil0.critical_gradient();
+            }
+        }
       HandOffRegion region;
-      if (!find_hand_off_region(problem, fem, staged, prism_fs, region))
+      if (!find_hand_off_region(problem, fem, staged, prism_fs, region, &gas))
         return;
       HandOffRecord rec;
       rec.fem_time = t;
@@ -465,10 +496,10 @@ namespace seepfail::coupling
       std::ostringstream stem;
       stem << "handoff_" << std::setw(2) << std::setfill('0')
            << records.size() + 1;
-      auto state    = seed_hand_off(problem, fem, sph_case, staged, region);
-      rec.mass      = state.mass;
-      rec.particles = state.particles.size();
-      rec.segments  = state.n_pressure_segments;
+      auto state = seed_hand_off(problem, fem, sph_case, staged, region, &gas);
+      rec.mass   = state.mass;
+      rec.particles       = state.particles.size();
+      rec.segments        = state.n_pressure_segments;
       rec.upstream_level  = state.upstream_level;
       rec.tailwater_level = state.tailwater_level;
       int soil_phase      = -1;
@@ -511,6 +542,9 @@ namespace seepfail::coupling
           problem.conductivity_factor[id] = f;
           k_factor[id]                    = f;
         }
+      if (bubble_field)
+        bubble_field->set_base_conductivity_factor(
+          std::vector<double>(k_factor.begin(), k_factor.end()));
 
       table.add_row({double(records.size() + 1),
                      rec.fem_time,
@@ -526,6 +560,8 @@ namespace seepfail::coupling
                      double(rec.segments),
                      rec.mass.soil_error(),
                      rec.mass.water_error(),
+                     rec.mass.gas_mesh,
+                     rec.mass.gas_particles,
                      rec.upstream_level,
                      rec.tailwater_level,
                      rec.failed ? 1.0 : 0.0,
@@ -550,6 +586,8 @@ namespace seepfail::coupling
     try
       {
         problem.run([&]() {
+          if (bubble_field)
+            bubble_field->write(); // first: the VTU shows its cell fields
           output.write();
           hand_off();
           std::ostringstream note;
@@ -565,6 +603,8 @@ namespace seepfail::coupling
       }
     progress.finish();
     output.finish();
+    if (bubble_field)
+      bubble_field->finish();
 
     nlohmann::json list = nlohmann::json::array();
     for (const auto &r : records)
@@ -577,6 +617,8 @@ namespace seepfail::coupling
          {"particles", r.particles},
          {"soil_mass_error", r.mass.soil_error()},
          {"water_mass_error", r.mass.water_error()},
+         {"gas_volume_mesh_m2", r.mass.gas_mesh},
+         {"gas_volume_particles_m2", r.mass.gas_particles},
          {"pile_wall_area_m2", r.mass.wall_volume},
          {"sph_failed", r.failed},
          {"sph_failure_time_s", r.failed ? r.failure_time : -1.0},

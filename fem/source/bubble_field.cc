@@ -199,7 +199,43 @@ namespace seepfail::fem
       {
         for (std::size_t k = 0; k < cell_index.size(); ++k)
           problem.conductivity_factor[cell_index[k]] =
+            (base_factor.empty() ? 1.0 : base_factor[cell_index[k]]) *
             model.permeability_factor(k, last_states[k].porosity);
+      }
+  }
+
+  template <int dim>
+  void
+  BubbleField<dim>::gas_by_cell(std::vector<double> &air,
+                                std::vector<double> &excess) const
+  {
+    const auto n_active =
+      problem.get_dof_handler().get_triangulation().n_active_cells();
+    air.assign(n_active, 0.0);
+    excess.assign(n_active, 0.0);
+    for (std::size_t k = 0; k < cell_index.size(); ++k)
+      {
+        air[cell_index[k]]    = model.air_content(k);
+        excess[cell_index[k]] = model.capillary_excess_pressure(k);
+      }
+  }
+
+  template <int dim>
+  void
+  BubbleField<dim>::set_base_conductivity_factor(std::vector<double> factor)
+  {
+    base_factor = std::move(factor);
+    if (problem.conductivity_factor.empty())
+      problem.conductivity_factor.assign(
+        problem.get_dof_handler().get_triangulation().n_active_cells(),
+        1.0);
+    for (std::size_t k = 0; k < cell_index.size(); ++k)
+      {
+        const double b = base_factor.empty() ? 1.0 : base_factor[cell_index[k]];
+        problem.conductivity_factor[cell_index[k]] =
+          settings.permeability_feedback && !last_states.empty()
+            ? b * model.permeability_factor(k, last_states[k].porosity)
+            : b;
       }
   }
 

@@ -268,6 +268,121 @@ TEST(StagedHandOff, MapsPorosityDisplacementAndStressBackToTheMesh)
 // same dp and hold (0.8 s; tests/sph/sheet_pile_test.cc, `seepfail
 // compare`) stands at 140 and 145 mm and fails at 150 mm; the issue's
 // target is the staged failure head within 5 % of that.
+// The FEM's bubble field at a hand-off (issue: gas particles where the
+// air-volume field says, at Young-Laplace/Boyle pressures; soil porosity
+// with the bubble volume).  Air content a = 0.05 in the cells whose centre
+// lies within 0.1 m downstream of the pile and above z = -0.1 m, a
+// Young-Laplace excess of 150 Pa there.  In the bubble model the gas takes
+// the place of soil (P1 2.5): soil fraction 1 - n0 - a, water n0, e = (n0 +
+// a) / (1 - n0 - a), i_cr = (G_s - 1) / (1 + e).
+TEST(StagedHandOff, SeedsTheBubbleFieldsGasAsAirParticles)
+{
+  const auto c = staged_case();
+  SteadyTank tank(c, 0.13);
+  auto       staged            = c.staged();
+  staged.cut_faces             = "any";
+  staged.initial_pore_pressure = "fem";
+  const auto          &dh      = tank.problem.get_dof_handler();
+  coupling::HandOffGas gas;
+  gas.air_content.assign(dh.get_triangulation().n_active_cells(), 0.0);
+  gas.excess_pressure = gas.air_content;
+  const double a = 0.05, excess = 150.0;
+  const auto   in_zone = [](const double x, const double z) {
+    return x > 0 && x < 0.1 && z > -0.1 && z < 0;
+  };
+  for (const auto &cell : dh.active_cell_iterators())
+    if (in_zone(cell->center()[0], cell->center()[1]))
+      {
+        gas.air_content[cell->active_cell_index()]     = a;
+        gas.excess_pressure[cell->active_cell_index()] = excess;
+      }
+  ASSERT_TRUE(gas.any());
+
+  // The criterion: without gas the local FS is i_cr0 / i_up; with it the
+  // cells of the zone have (1 - n0 - a) / (1 - n0) of it, and the smallest
+  // FS of the tank lies in the zone (next to the pile's downstream face).
+  coupling::HandOffRegion r0, r;
+  ASSERT_TRUE(
+    coupling::find_hand_off_region(tank.problem, tank.p, staged, 0.93, r0));
+  ASSERT_TRUE(coupling::find_hand_off_region(tank.problem,
+                                             tank.p,
+                                             staged,
+                                             0.93,
+                                             r,
+                                             &gas));
+  const double e0 = 0.97 - 0.14 * (0.97 - 0.60), n0 = e0 / (1 + e0);
+  EXPECT_NEAR(r.min_local_fs / r0.min_local_fs, (1 - n0 - a) / (1 - n0), 1e-9);
+  EXPECT_GT(r.low_fs_area, r0.low_fs_area);
+
+  const auto s =
+    coupling::seed_hand_off(tank.problem, tank.p, c.sph(), staged, r, &gas);
+  int water = -1, air = -1, soil = -1;
+  for (std::size_t k = 0; k < s.phases.size(); ++k)
+    {
+      if (s.phases[k].model == sph::PhaseModel::tait_water)
+        water = int(k);
+      if (s.phases[k].model == sph::PhaseModel::ideal_gas)
+        air = int(k);
+      if (s.phases[k].is_soil())
+        soil = int(k);
+    }
+  ASSERT_GE(water, 0);
+  ASSERT_GE(air, 0);
+  ASSERT_GE(soil, 0);
+  // Gas volume: a over the zone on the mesh; the gas particles' pore
+  // volume, n m / rho = (n0 + a) dp^2 each, to within one particle.
+  const double dp = c.sph().dp;
+  EXPECT_GT(s.mass.gas_mesh, 0.0);
+  EXPECT_NEAR(s.mass.gas_particles, s.mass.gas_mesh, (n0 + a) * dp * dp * 1.01);
+  // Soil and water mass within 1 % of the mesh's (the soil's with 1 - n0 - a
+  // in the zone).
+  EXPECT_LT(std::abs(s.mass.soil_error()), 0.01);
+  EXPECT_LT(std::abs(s.mass.water_error()), 0.01);
+  const auto &ps      = s.particles;
+  unsigned    n_gas   = 0;
+  double      worst_p = 0;
+  bool        gas_out = false;
+  bool        soil_ok = true;
+  for (std::size_t i = 0; i < ps.size(); ++i)
+    {
+      if (ps.kind[i] != sph::ParticleKind::fluid)
+        continue;
+      const double x = ps.x[i][0], z = ps.x[i][1];
+      if (ps.phase[i] == air)
+        {
+          ++n_gas;
+          gas_out = gas_out || !in_zone(x, z);
+          double               psi;
+          dealii::Tensor<1, 2> g;
+          ASSERT_TRUE(tank.problem.evaluate(dealii::Point<2>(x, z), psi, g));
+          // Young-Laplace: u_a = u_w + 2 S_t / R_b.
+          worst_p =
+            std::max(worst_p, std::abs(ps.p[i] - (1000 * 9.81 * psi + excess)));
+          // Boyle (the SPH's gas law at that pressure): rho = n rho_a(u_a).
+          EXPECT_NEAR(ps.rho[i],
+                      (n0 + a) * s.phases[air].density(ps.p[i], 0.0),
+                      1e-9);
+        }
+      if (ps.phase[i] == soil)
+        {
+          const bool   zone = in_zone(x, z);
+          const double nc   = zone ? n0 + a : n0;
+          // (cells and lattice sites: a site takes the cell of its centre)
+          if (std::abs(ps.porosity[i] - nc) > 1e-9 && std::abs(x - 0.02) > dp &&
+              std::abs(x - 0.1) > dp && std::abs(z + 0.1) > dp)
+            soil_ok = false;
+        }
+    }
+  EXPECT_GT(n_gas, 5u);
+  EXPECT_FALSE(gas_out);
+  EXPECT_TRUE(soil_ok);
+  EXPECT_LT(worst_p, 1e-6);
+  std::cout << n_gas << " gas particles, gas volume " << s.mass.gas_particles
+            << " m^2 (mesh " << s.mass.gas_mesh << "), soil mass error "
+            << s.mass.soil_error() << ", water " << s.mass.water_error()
+            << "\n";
+}
+
 TEST(StagedSheetPile, FailsWithinTenPercentOfTheExperiment)
 {
   // The shipped case, its first hand-offs left out for the test's time:

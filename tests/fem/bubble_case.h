@@ -16,6 +16,7 @@
 
 #include <array>
 #include <filesystem>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -60,6 +61,14 @@ namespace seepfail::fem::test_support
     std::vector<double>            time;
     std::array<double, 3>          gas{};
     double                         max_air = 0;
+    /** From BubbleField::gas_by_cell at the end: sum of a |K| over the
+     *  cells whose centre lies in the D x D square, the largest and
+     *  smallest Young-Laplace excess of a cell with gas [Pa]. */
+    double square_air_from_cells = 0;
+    double max_excess = 0, min_excess = 0;
+    /** conductivity_factor / (2 S_w^3) - 1 over the cells, after
+     *  set_base_conductivity_factor(2 everywhere). */
+    double base_factor_error = 0;
   };
 
   inline BubbleRun
@@ -84,6 +93,32 @@ namespace seepfail::fem::test_support
     });
     r.gas     = field.gas_balance();
     r.max_air = field.max_air_content();
+    std::vector<double> a, excess;
+    field.gas_by_cell(a, excess);
+    const auto  &post = c.fem.post;
+    const double D = post.penetration, x1 = post.pile_x + post.prism_side * D;
+    r.min_excess = std::numeric_limits<double>::infinity();
+    for (const auto &cell : problem.get_dof_handler().active_cell_iterators())
+      {
+        const auto k = cell->active_cell_index();
+        const auto p = cell->center();
+        if (p[0] >= std::min(post.pile_x, x1) &&
+            p[0] <= std::max(post.pile_x, x1) && p[1] <= post.ground_level &&
+            p[1] >= post.ground_level - D)
+          r.square_air_from_cells += a[k] * cell->measure();
+        if (a[k] > 0)
+          {
+            r.max_excess = std::max(r.max_excess, excess[k]);
+            r.min_excess = std::min(r.min_excess, excess[k]);
+          }
+      }
+    // The S_w^3 of the last advance, then the same on a base factor of 2.
+    const auto sw3 = problem.conductivity_factor;
+    field.set_base_conductivity_factor(std::vector<double>(sw3.size(), 2.0));
+    for (std::size_t k = 0; k < sw3.size(); ++k)
+      r.base_factor_error =
+        std::max(r.base_factor_error,
+                 std::abs(problem.conductivity_factor[k] / (2 * sw3[k]) - 1));
     return r;
   }
 } // namespace seepfail::fem::test_support

@@ -55,6 +55,22 @@ TEST(BubbleField, GasBalanceClosesToOneInAMillion)
   ASSERT_GT(r.gas[0], 0);
   EXPECT_GT(r.gas[2], 0) << "some gas escapes at the surface (P1 5.2)";
   EXPECT_LT(std::abs(r.gas[0] - r.gas[1] - r.gas[2]) / r.gas[0], 1e-6);
+  // What a staged hand-off reads (BubbleField::gas_by_cell): the cells' air
+  // contents add up to the square's gas volume, and the bubbles' gas
+  // pressure exceeds the water's by 2 S_t / R_b (Young-Laplace, P1 eq.
+  // 5.1.1): positive, and at most that of the nucleus, R_b >= r_v = 0.5 x
+  // 0.25 D50 = 0.025 mm, S_t = 0.0728 N/m at 20 degC: 5.8 kPa.
+  ASSERT_GT(r.square.back().air_volume, 0);
+  EXPECT_NEAR(r.square_air_from_cells,
+              r.square.back().air_volume,
+              1e-12 * r.square.back().air_volume);
+  EXPECT_GT(r.min_excess, 0);
+  EXPECT_LE(r.max_excess, 2 * 0.0728 / (0.5 * 0.25 * 0.2e-3) * 1.01);
+  std::cout << "Young-Laplace excess of the cells with gas: " << r.min_excess
+            << " - " << r.max_excess << " Pa\n";
+  // A base conductivity factor (the staged map-back's Kozeny-Carman)
+  // multiplies the bubbles' S_w^3.
+  EXPECT_LT(r.base_factor_error, 1e-12);
 }
 
 // The seed's mechanism (P1 2.5, 4.1, 6.1): bubbles gather in the square

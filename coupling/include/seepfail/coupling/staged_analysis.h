@@ -17,6 +17,8 @@
 #define SEEPFAIL_COUPLING_STAGED_ANALYSIS_H
 
 #include <seepfail/common/run_directory.h>
+#include <seepfail/fem/air_bubble_model.h>
+#include <seepfail/fem/bubble_field_settings.h>
 #include <seepfail/fem/richards_problem.h>
 #include <seepfail/fem/seepage_analysis.h>
 #include <seepfail/sph/case_description.h>
@@ -91,6 +93,32 @@ namespace seepfail::coupling
     std::string reason;           ///< what triggered it
   };
 
+  /**
+   * @brief The FEM's trapped air at a hand-off (fem::BubbleField), by
+   *        active_cell_index; empty vectors: no gas.
+   */
+  struct HandOffGas
+  {
+    /** Air content a: gas volume per bulk volume [-].  In the bubble model
+     *  the gas takes the place of soil (P1 2.5): the cell's soil fraction
+     *  is 1 - n0 - a, its water n0, its void ratio e = (n0 + a) / (1 - n0
+     *  - a). */
+    std::vector<double> air_content;
+    /** Young-Laplace excess of the gas pressure over the pore water's,
+     *  2 S_t / R_b [Pa] (P1 eq. 5.1.1). */
+    std::vector<double> excess_pressure;
+
+    /** @brief Whether any cell holds gas. */
+    bool
+    any() const;
+    /** @brief a of the cell @p k (0 without a field). */
+    double
+    air(unsigned int k) const
+    {
+      return k < air_content.size() ? air_content[k] : 0.0;
+    }
+  };
+
   /** @brief The masses of the hand-off, mesh side and particle side [kg/m]. */
   struct HandOffMass
   {
@@ -101,11 +129,19 @@ namespace seepfail::coupling
      *  mesh has as a slit of no thickness) [m^2]; left out of the mesh
      *  side. */
     double wall_volume = 0;
+    /** Gas volume [m^2 per m]: the bubble field's a over the region and
+     *  the gas particles' pore volume (m n / rho). */
+    double gas_mesh = 0, gas_particles = 0;
     /** Relative differences (particles / mesh - 1) [-]. */
     double
     soil_error() const
     {
       return soil_particles / soil_mesh - 1.0;
+    }
+    double
+    gas_error() const
+    {
+      return gas_mesh > 0 ? gas_particles / gas_mesh - 1.0 : 0.0;
     }
     double
     water_error() const
@@ -132,6 +168,10 @@ namespace seepfail::coupling
 
   /**
    * @brief The region the criterion of @p staged picks now, or none.
+   *        With @p gas the local FS of a cell is that of its void ratio
+   *        with the bubbles, i_cr(e) / i_up, e = (n0 + a) / (1 - n0 - a)
+   *        (P1 eq. 2.5.1); @p prism_fs is the caller's (staged_analysis.cc
+   *        scales the prism's by the D x D square's i_cr with bubbles).
    * @return true when the criterion holds (region filled in).
    */
   bool
@@ -139,7 +179,8 @@ namespace seepfail::coupling
                        const fem::SeepageParameters  &fem,
                        const StagedParameters        &staged,
                        double                         prism_fs,
-                       HandOffRegion                 &region);
+                       HandOffRegion                 &region,
+                       const HandOffGas              *gas = nullptr);
 
   /**
    * @brief Seed @p region with SPH particles from the FEM state of
@@ -148,6 +189,14 @@ namespace seepfail::coupling
    *        up to the FEM head on the ground, the FEM heads on the pressure
    *        boundary of each cut face, walls where the region meets the
    *        mesh boundary and @p staged's wall boxes).
+   * With @p gas (the FEM's bubble field) the pores of a cell with air
+   * content a hold gas particles in the fraction a / (n0 + a) of its pore
+   * particles (error diffusion in lattice order, so each cell's count is
+   * its gas volume to one particle), at the bubbles' pressure u_w + 2 S_t
+   * / R_b (Young-Laplace, P1 eq. 5.1.1; the gas law of the SPH's air phase
+   * gives their density, Boyle); its soil particles carry the porosity
+   * n0 + a and the grain mass 1 - n0 - a, and the geostatic stress the
+   * buoyant weight with the gas, ((1 - n0 - a)(G_s - 1) - a) gamma_w.
    * @param sph the case file's SPH entries (phases, numerics, dp)
    * @throws std::runtime_error if the region cannot be seeded
    */
@@ -156,7 +205,8 @@ namespace seepfail::coupling
                 const fem::SeepageParameters  &fem,
                 const sph::CaseDescription    &sph,
                 const StagedParameters        &staged,
-                const HandOffRegion           &region);
+                const HandOffRegion           &region,
+                const HandOffGas              *gas = nullptr);
 
   /** One mesh cell's soil state mapped back from the particles. */
   struct MappedCell
@@ -192,13 +242,19 @@ namespace seepfail::coupling
   double
   kozeny_carman_ratio(double e, double e0);
 
-  /** @brief Run the staged analysis (2D, one MPI process). */
+  /** @brief Run the staged analysis (2D, one MPI process).  With
+   *         @p bubble_field enabled the FEM advances the air-bubble model
+   *         (@p bubbles) on its cells after every step, the criterion sees
+   *         the critical gradient with the bubbles, and each hand-off seeds
+   *         the cells' gas as SPH air particles (seed_hand_off()). */
   void
-  run_staged_analysis(const fem::SeepageParameters &fem,
-                      const sph::CaseDescription   &sph,
-                      const StagedParameters       &staged,
-                      RunDirectory                 &run,
-                      MPI_Comm                      communicator);
+  run_staged_analysis(const fem::SeepageParameters   &fem,
+                      const sph::CaseDescription     &sph,
+                      const StagedParameters         &staged,
+                      RunDirectory                   &run,
+                      MPI_Comm                        communicator,
+                      const fem::AirBubbleParameters &bubbles      = {},
+                      const fem::BubbleFieldSettings &bubble_field = {});
 } // namespace seepfail::coupling
 
 #endif

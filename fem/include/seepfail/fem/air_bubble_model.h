@@ -148,6 +148,16 @@ namespace seepfail::fem
       return radius[k];
     }
 
+    /** @brief Young-Laplace excess of the bubbles' gas pressure over the
+     *         pore water's, \f$ 2 S_t / R_b \f$ [Pa] (P1 eq. 5.1.1), of
+     *         volume @p k; 0 while it holds no gas. */
+    double
+    capillary_excess_pressure(std::size_t k) const
+    {
+      return radius[k] > 0 && air[k] > 0 ? 2.0 * surface_tension / radius[k]
+                                         : 0.0;
+    }
+
     /** @brief Gas [mol/m^3] in volume @p k. */
     double
     gas(std::size_t k) const

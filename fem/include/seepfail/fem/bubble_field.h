@@ -111,6 +111,26 @@ namespace seepfail::fem
     double
     max_air_content() const;
 
+    /**
+     * @brief The gas of every locally owned cell by active_cell_index (0
+     *        in the others): air content a [-] (gas volume per bulk volume
+     *        at its bubble pressure, Boyle) in @p air and the Young-Laplace
+     *        excess 2 S_t / R_b of the gas pressure over the pore water's
+     *        [Pa] in @p excess (the staged hand-off seeds gas particles
+     *        from them).
+     */
+    void
+    gas_by_cell(std::vector<double> &air, std::vector<double> &excess) const;
+
+    /**
+     * @brief Conductivity factor the bubbles' S_w^3 multiplies, by
+     *        active_cell_index (empty: 1), e.g. the Kozeny-Carman factor of
+     *        the ground a staged hand-off mapped back; applied now and at
+     *        every advance().
+     */
+    void
+    set_base_conductivity_factor(std::vector<double> factor);
+
   private:
     /** The seepage state of every locally owned cell, in model order. */
     std::vector<AirBubbleCell>
@@ -133,10 +153,11 @@ namespace seepfail::fem
     std::vector<std::array<double, 4>> top;        ///< x, (y), z, psi
     dealii::Vector<float>              air_field, e_field, icr_field, fs_field;
     std::unique_ptr<CsvTable>          csv;
-    double min_fs       = std::numeric_limits<double>::infinity();
-    double initial_fs   = std::numeric_limits<double>::infinity();
-    double failure_time = -1;
-    double last_time    = -std::numeric_limits<double>::infinity();
+    std::vector<double> base_factor; ///< by active_cell_index (empty: 1)
+    double              min_fs       = std::numeric_limits<double>::infinity();
+    double              initial_fs   = std::numeric_limits<double>::infinity();
+    double              failure_time = -1;
+    double              last_time    = -std::numeric_limits<double>::infinity();
     /** Seepage state of the cells at the last advance (or at the start). */
     std::vector<AirBubbleCell> last_states;
   };
