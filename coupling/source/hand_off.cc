@@ -664,6 +664,12 @@ namespace seepfail::coupling
     s.phases    = c.phases;
     s.particles = sph::build_particles<2>(c);
 
+    // Mesh cells whose bounding box meets the region's ground.
+    const auto meets_region = [&](const auto &cell) {
+      const auto bb = cell->bounding_box();
+      return bb.upper_bound(0) >= x0 && bb.lower_bound(0) <= x1 &&
+             bb.upper_bound(1) >= z0 && bb.lower_bound(1) <= zg;
+    };
     // The FEM's gas on the particle lattice (x0 + (i + 1/2) dp, z0 + (j +
     // 1/2) dp): air content a and Young-Laplace excess per lattice site.
     const bool          with_gas = gas && gas->any();
@@ -685,16 +691,11 @@ namespace seepfail::coupling
             "has no gas phase (subsection SPH / Air)");
         a_site.assign(nx * nz, 0.0);
         excess_site.assign(nx * nz, 0.0);
-        const auto sites = seed_lattice<2>(
-          problem.get_mapping(),
-          dh,
-          [&](const auto &cell) {
-            const auto bb = cell->bounding_box();
-            return bb.upper_bound(0) >= x0 && bb.lower_bound(0) <= x1 &&
-                   bb.upper_bound(1) >= z0 && bb.lower_bound(1) <= zg;
-          },
-          dp,
-          dealii::Point<2>(x0, z0));
+        const auto sites = seed_lattice<2>(problem.get_mapping(),
+                                           dh,
+                                           meets_region,
+                                           dp,
+                                           dealii::Point<2>(x0, z0));
         for (std::size_t q = 0; q < sites.size(); ++q)
           {
             const long L = site_of(sites.position[q][0], sites.position[q][1]);
@@ -715,9 +716,9 @@ namespace seepfail::coupling
     // P1 2.5).
     if (with_gas)
       {
-        auto                 &ps  = s.particles;
-        const double          vol = dp * dp;
-        double acc = 0; // error diffusion over the lattice order
+        auto        &ps  = s.particles;
+        const double vol = dp * dp;
+        double       acc = 0; // error diffusion over the lattice order
         for (std::size_t i = 0; i < ps.size(); ++i)
           {
             if (ps.kind[i] != sph::ParticleKind::fluid || ps.x[i][1] > zg)
@@ -865,18 +866,13 @@ namespace seepfail::coupling
         else if (ps.phase[i] == air_phase)
           ms.gas_particles += ps.m[i] / ps.rho[i] * ps.porosity[i];
       }
-    const double sub  = dp / 8;
-    const auto   fine = seed_lattice<2>(
-      problem.get_mapping(),
-      dh,
-      [&](const auto &cell) {
-        const auto bb = cell->bounding_box();
-        return bb.upper_bound(0) >= x0 && bb.lower_bound(0) <= x1 &&
-               bb.upper_bound(1) >= z0 && bb.lower_bound(1) <= zg;
-      },
-      sub,
-      dealii::Point<2>(x0, z0));
-    const auto psi_fine = evaluate_at_particles<2>(problem.get_mapping(),
+    const double sub      = dp / 8;
+    const auto   fine     = seed_lattice<2>(problem.get_mapping(),
+                                      dh,
+                                      meets_region,
+                                      sub,
+                                      dealii::Point<2>(x0, z0));
+    const auto   psi_fine = evaluate_at_particles<2>(problem.get_mapping(),
                                                    dh,
                                                    problem.solution(),
                                                    fine);
