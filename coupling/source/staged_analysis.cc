@@ -136,6 +136,15 @@ namespace seepfail::coupling
                       "A further hand-off only after the head difference "
                       "has grown by this since the last one whose ground "
                       "stood [m]");
+    prm.declare_entry("Safety factor decrement",
+                      "0",
+                      Double(0),
+                      "A further hand-off at a head that has not grown "
+                      "also once the criterion's FS (the prism's, or the "
+                      "smallest local one) has fallen by this since the "
+                      "last hand-off whose ground stood [-] (trapped air "
+                      "lowers it under a held head); 0: only the head "
+                      "increment starts one");
     prm.declare_entry("Wall boxes",
                       "",
                       dealii::Patterns::Anything(),
@@ -198,6 +207,7 @@ namespace seepfail::coupling
     time                   = prm.get_double("Hand-off time");
     buffer                 = prm.get_double("Buffer");
     hold_time              = prm.get_double("Hold time");
+    fs_decrement           = prm.get_double("Safety factor decrement");
     max_handoffs           = prm.get_integer("Maximum hand-offs");
     head_increment         = prm.get_double("Head increment");
     segment_spacings       = prm.get_integer("Boundary segment");
@@ -453,8 +463,9 @@ namespace seepfail::coupling
 
     std::vector<HandOffRecord> records;
     double           last_standing = -std::numeric_limits<double>::infinity();
-    double           sph_seconds   = 0;
-    bool             collapsed     = false;
+    double           last_standing_fs = std::numeric_limits<double>::infinity();
+    double           sph_seconds      = 0;
+    bool             collapsed        = false;
     ProgressReporter progress(std::cerr,
                               ProgressReporter::stderr_is_terminal(),
                               "staged",
@@ -464,8 +475,14 @@ namespace seepfail::coupling
       const double t  = problem.time();
       const double dh = head_difference(fem, t);
       if (records.size() >= staged.max_handoffs ||
-          (!(dh > 0) && staged.criterion != "time") ||
-          dh < last_standing + staged.head_increment - 1e-12)
+          (!(dh > 0) && staged.criterion != "time"))
+        return;
+      // A further hand-off once the head has grown, or (with a decrement)
+      // once the FS has fallen at the same head, since the last one whose
+      // ground stood.
+      const bool head_grown =
+        dh >= last_standing + staged.head_increment - 1e-12;
+      if (!head_grown && !(staged.fs_decrement > 0))
         return;
       double     prism_fs = fem.post.prism
                               ? output.terzaghi_prism().safety_factor
@@ -487,6 +504,11 @@ namespace seepfail::coupling
         }
       HandOffRegion region;
       if (!find_hand_off_region(problem, fem, staged, prism_fs, region, &gas))
+        return;
+      const double fs_now =
+        staged.criterion == "local" ? region.min_local_fs : prism_fs;
+      if (!head_grown &&
+          !(fs_now <= last_standing_fs - staged.fs_decrement + 1e-12))
         return;
       HandOffRecord rec;
       rec.fem_time = t;
@@ -574,7 +596,10 @@ namespace seepfail::coupling
       table.flush();
       records.push_back(rec);
       if (!rec.failed)
-        last_standing = dh;
+        {
+          last_standing    = dh;
+          last_standing_fs = fs_now;
+        }
       else
         {
           collapsed = true;

@@ -36,9 +36,10 @@ namespace
   /** The shipped staged case with @p edit applied to its text (the mesh
    *  path made absolute), parsed. */
   coupling::Case
-  staged_case(const std::function<std::string(std::string)> &edit = {})
+  staged_case(const std::function<std::string(std::string)> &edit = {},
+              const std::string &name = "staged_sheet_pile_loose.prm")
   {
-    std::ifstream     in(cases / "staged_sheet_pile_loose.prm");
+    std::ifstream     in(cases / name);
     std::stringstream s;
     s << in.rdbuf();
     std::string text =
@@ -381,6 +382,56 @@ TEST(StagedHandOff, SeedsTheBubbleFieldsGasAsAirParticles)
             << " m^2 (mesh " << s.mass.gas_mesh << "), soil mass error "
             << s.mass.soil_error() << ", water " << s.mass.water_error()
             << "\n";
+}
+
+// The staged holding test L-2 with the FEM's bubble field
+// (apps/cases/staged_holding_L-2_bubbles.prm), its SPH holds cut to 0.05 s
+// for the test's time: under the held head (dH = 120 mm) the bubbles lower
+// Terzaghi's prism FS (i_cr with the bubbles, P1 eq. 2.5.1), the first
+// hand-off comes when it reaches 1, a further one each time it has fallen
+// by the decrement 0.01 more; each seeds the bubble field's gas.  Measured:
+// hand-offs at 6 h (FS 0.99987, gas 1.8e-5 m^2: no whole air particle)
+// and 25 h (FS 0.98922, 7.4e-5 m^2 on two air particles, 9.7e-5 m^2).
+TEST(StagedHolding, BubblesStartHandOffsAtTheHeldHeadAsTheFSFalls)
+{
+  const auto c = staged_case(
+    [](std::string t) {
+      return std::regex_replace(t,
+                                std::regex("set Hold time               = 0.8"),
+                                "set Hold time               = 0.05");
+    },
+    "staged_holding_L-2_bubbles.prm");
+  ASSERT_TRUE(c.bubble_field().enabled);
+  ASSERT_NEAR(c.staged().hold_time, 0.05, 1e-12);
+  const fs::path dir = scratch("holding");
+  RunDirectory   run(dir, "staged", "test");
+  coupling::run_case(c, run, MPI_COMM_SELF);
+  const auto &res = run.results();
+  const auto &h   = res.at("staged_handoffs");
+  ASSERT_GE(h.size(), 2u);
+  // An SPH air particle holds the pore volume (n0 + a) dp^2 < 0.5 dp^2.
+  const double dp = c.sph().dp, particle = 0.5 * dp * dp;
+  double       fs_before = 1.0 + 1e-9, gas_before = 0;
+  for (std::size_t k = 0; k < h.size(); ++k)
+    {
+      const auto &x = h[k];
+      EXPECT_NEAR(x.at("delta_H_m").get<double>(), 0.12, 1e-9);
+      const double fs = x.at("prism_safety_factor").get<double>();
+      EXPECT_LE(fs, fs_before - (k > 0 ? 0.01 : 0.0));
+      EXPECT_FALSE(x.at("sph_failed").get<bool>());
+      const double gm = x.at("gas_volume_mesh_m2").get<double>();
+      const double gp = x.at("gas_volume_particles_m2").get<double>();
+      EXPECT_GT(gm, gas_before); // the gas grows over the hours
+      EXPECT_NEAR(gp, gm, particle);
+      EXPECT_LT(std::abs(x.at("soil_mass_error").get<double>()), 0.01);
+      EXPECT_LT(std::abs(x.at("water_mass_error").get<double>()), 0.01);
+      std::cout << "hand-off " << k + 1
+                << " at t = " << x.at("fem_time_s").get<double>()
+                << " s: prism FS " << fs << ", gas " << gm << " m^2 (particles "
+                << gp << ")\n";
+      fs_before  = fs;
+      gas_before = gm;
+    }
 }
 
 TEST(StagedSheetPile, FailsWithinTenPercentOfTheExperiment)

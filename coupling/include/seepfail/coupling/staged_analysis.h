@@ -58,6 +58,10 @@ namespace seepfail::coupling
     /** A further hand-off only once the head difference has grown by this
      *  since the last one whose ground stood [m]. */
     double head_increment = 0.005;
+    /** Or once the criterion's FS (the prism's, or the region's smallest
+     *  local FS) has fallen by this since the last one whose ground stood
+     *  (0: the head increment alone) [-]. */
+    double fs_decrement = 0;
     /** Region override (empty: from the criterion), x0,z0 ; x1,z1 [m]. */
     std::vector<double> region;
     /** SPH walls inside the region that the mesh has as slits (a sheet
