@@ -65,7 +65,13 @@ namespace seepfail::sph
   {
     // P3 2.4.4.
     const double pe = std::max(p, parameters.p_min_stiffness);
-    return parameters.E0 * std::pow(pe / parameters.p0, parameters.m);
+    const double x  = pe / parameters.p0;
+    // m = 0.5 (the seed's default) and m = 0 without pow.
+    if (parameters.m == 0.5)
+      return parameters.E0 * std::sqrt(x);
+    if (parameters.m == 0.0)
+      return parameters.E0;
+    return parameters.E0 * std::pow(x, parameters.m);
   }
 
   double

@@ -185,7 +185,8 @@ namespace seepfail::sph
     const double      t_now = t;
 #pragma omp parallel for schedule(static) if (n > parallel_threshold)
     for (std::size_t i = 0; i < n; ++i)
-      if (ps.kind[i] == ParticleKind::fluid)
+      if (ps.kind[i] == ParticleKind::fluid &&
+          !(has_soil && !soil_phase[ps.phase[i]])) // pore fluid: below
         ps.p[i] = phase_table[ps.phase[i]].pressure(ps.rho[i], pb);
     if (has_soil)
       {
