@@ -827,8 +827,9 @@ namespace seepfail::coupling
           {
             // The bubbles' gas pressure (Young-Laplace, P1 eq. 5.1.1); the
             // SPH resolves no interface inside a particle, so the excess
-            // 2 S_t / R_b (~0.1-0.3 kPa) relaxes by a volume change of
-            // excess / B ~ 0.1-0.2 % (B = 1.4 p0).
+            // 2 S_t / R_b (0.16-1.1 kPa in the L-2 field after 12 h,
+            // test_bubble_field.cc) relaxes by a volume change of excess /
+            // B = 0.1-0.8 % (B = 1.4 p0).
             const double ua  = u + excess_site[site_of(x, z)];
             const auto  &aph = c.phases[air_phase];
             ps.rho[i]        = ps.porosity[i] * aph.density(ua, pb);

@@ -55,15 +55,7 @@ namespace seepfail::sph
     double
     pressure(const double rho) const
     {
-      const double x = rho / rho0;
-      // gamma = 7 (water): x^7 by three multiplications, not pow
-      // (update_pressure evaluates it for every fluid particle every step).
-      if (gamma == 7.0)
-        {
-          const double x2 = x * x, x4 = x2 * x2;
-          return background + stiffness() * (x4 * x2 * x - 1.0);
-        }
-      return background + stiffness() * (std::pow(x, gamma) - 1.0);
+      return background + stiffness() * (std::pow(rho / rho0, gamma) - 1.0);
     }
     /** @brief Density [kg/m^3] at pressure @p p [Pa] (inverse of pressure()).
      */
