@@ -108,6 +108,46 @@ namespace seepfail::coupling
     });
   }
 
+  CutFaceUpdate
+  update_cut_face_heads(const fem::RichardsProblem<2> &problem,
+                        const HandOffState            &state,
+                        sph::Solver<2>                &solver,
+                        const double                   ramp_time)
+  {
+    // The same layer pressure as the hand-off's (seed_hand_off): p(z) =
+    // rho_w g (h_c - z_c) + rho_b g (z_c - z), rho_b = rho_w (1 - dh/dz),
+    // at the segment's centre (x_s, z_s) on the face, from the FEM now.
+    CutFaceUpdate u;
+    const double  rw  = state.water_density;
+    const double  t   = solver.time();
+    double        sum = 0;
+    for (std::size_t k = 0; k < state.segment_points.size(); ++k)
+      {
+        const auto &pt = state.segment_points[k];
+        if (!std::isfinite(pt[0]))
+          continue; // a free-water layer: p = 0 at its level
+        double               psi;
+        dealii::Tensor<1, 2> gh;
+        fem_state(problem, pt[0], pt[1], psi, gh, "cut face");
+        const auto  &b     = solver.parameters().pressure_boundaries.at(k);
+        const double p_now = b.pressure_at(t);
+        const double p_new = rw * g_earth * psi;
+        if (ramp_time > 0)
+          solver.set_pressure_table(k,
+                                    {t, t + ramp_time},
+                                    {p_now, p_new},
+                                    rw * (1.0 - gh[1]));
+        else
+          solver.set_pressure_table(k, {t}, {p_new}, rw * (1.0 - gh[1]));
+        const double dh   = (p_new - p_now) / (rw * g_earth);
+        u.max_head_change = std::max(u.max_head_change, std::abs(dh));
+        sum += dh;
+        ++u.segments;
+      }
+    u.mean_head_change = u.segments ? sum / u.segments : 0.0;
+    return u;
+  }
+
   double
   kozeny_carman_ratio(const double e, const double e0)
   {
@@ -566,6 +606,7 @@ namespace seepfail::coupling
       b.outflow  = true; // the seepage leaves through a cut face too
       c.pressure_boundaries.push_back(b);
       layer_density.push_back(rw * (1.0 - gh[1]));
+      s.segment_points.push_back({xs, zs});
     };
     const double eps = 1e-7;
     for (int s_side = 0; s_side < 2; ++s_side)
@@ -599,6 +640,7 @@ namespace seepfail::coupling
             b.outflow         = true;
             c.pressure_boundaries.push_back(b);
             layer_density.push_back(rw);
+            s.segment_points.push_back({std::nan(""), std::nan("")});
           }
         c.wall_boxes.push_back(
           sph::Box{{xa, in_wall[i_edge] ? zg : top, 0}, {xb, ztop + t, 0}});
@@ -623,6 +665,7 @@ namespace seepfail::coupling
           c.wall_boxes.push_back(sph::Box{{x1, z0 - t, 0}, {x1 + t, z0, 0}});
       }
     s.n_pressure_segments = c.pressure_boundaries.size();
+    s.water_density       = rw;
 
     // The failure watch: Terzaghi's prism next to the downstream face of
     // the wall at the pile, the water levels either side.

@@ -18,6 +18,7 @@
 #include <chrono>
 #include <cmath>
 #include <fstream>
+#include <functional>
 #include <iomanip>
 #include <iostream>
 #include <limits>
@@ -177,6 +178,16 @@ namespace seepfail::coupling
                       "over which the heads of the cut faces go linearly "
                       "from hydrostatic to the FEM's [s] (included in the "
                       "hold time)");
+    prm.declare_entry("Exchange interval",
+                      "0",
+                      Double(0),
+                      "Two-way staggered coupling during a hold: every this "
+                      "much SPH time [s] the soil's porosity is mapped back "
+                      "to the mesh (Kozeny-Carman conductivity), the FEM "
+                      "re-solves the seepage (one backward Euler step of "
+                      "this length at the hand-off's boundary heads) and the "
+                      "cut faces take its new heads over the ramp time; 0: "
+                      "one-way (the hand-off's heads held)");
     prm.declare_entry("Cut faces",
                       "inflow only",
                       Selection("inflow only|any"),
@@ -214,6 +225,7 @@ namespace seepfail::coupling
     stop_at_failure        = prm.get_bool("Stop at failure");
     initial_pore_pressure  = prm.get("Initial pore pressure");
     ramp_time              = prm.get_double("Ramp time");
+    exchange_interval      = prm.get_double("Exchange interval");
     cut_faces              = prm.get("Cut faces");
     measured_critical_head = prm.get_double("Measured critical head");
     const std::string r    = prm.get("Region");
@@ -275,18 +287,21 @@ namespace seepfail::coupling
       double        failure_time = 0, sph_delta_h = 0, tip_speed = 0;
       double        max_uplift = 0, sph_seconds = 0, sph_end = 0;
       double        upstream_level = 0, tailwater_level = 0;
-      unsigned long steps = 0;
+      unsigned long steps     = 0;
+      unsigned      exchanges = 0, failed_exchanges = 0; ///< two-way
+      double        max_exchange_head_change = 0;        ///< [m]
     };
 
     /** Run the SPH of one hand-off; writes handoff_NN_* files. */
     void
-    run_sph(HandOffState               &state,
-            const std::string          &stem,
-            const sph::CaseDescription &sph_case,
-            const StagedParameters     &staged,
-            RunDirectory               &run,
-            HandOffRecord              &rec,
-            sph::ParticleSet<2>        &final_particles)
+    run_sph(HandOffState                                &state,
+            const std::string                           &stem,
+            const sph::CaseDescription                  &sph_case,
+            const StagedParameters                      &staged,
+            RunDirectory                                &run,
+            HandOffRecord                               &rec,
+            sph::ParticleSet<2>                         &final_particles,
+            const std::function<void(sph::Solver<2> &)> &exchange)
     {
       const auto     start = std::chrono::steady_clock::now();
       sph::Solver<2> solver(state.prm, state.phases, state.particles);
@@ -315,6 +330,9 @@ namespace seepfail::coupling
       };
       output();
       const double dt_out = sph_case.output_interval;
+      const double dt_ex  = staged.exchange_interval;
+      double       next_exchange =
+        dt_ex > 0 ? dt_ex : std::numeric_limits<double>::infinity();
       try
         {
           while (solver.time() < staged.hold_time * (1 - 1e-12))
@@ -325,8 +343,17 @@ namespace seepfail::coupling
                                      1e-12)
                 break;
               const double k = std::floor(solver.time() / dt_out + 1e-9) + 1;
-              solver.advance_to(std::min(staged.hold_time, k * dt_out));
-              output();
+              const double t_output = std::min(staged.hold_time, k * dt_out);
+              solver.advance_to(std::min(t_output, next_exchange));
+              // the exchange first, so that an output shows its heads
+              if (solver.time() >= next_exchange * (1 - 1e-12) &&
+                  solver.time() < staged.hold_time * (1 - 1e-12))
+                {
+                  exchange(solver);
+                  next_exchange += dt_ex;
+                }
+              if (solver.time() >= t_output * (1 - 1e-12))
+                output();
             }
         }
       catch (const sph::SphFailure &e)
@@ -534,39 +561,102 @@ namespace seepfail::coupling
         if (state.particles.kind[i] == sph::ParticleKind::fluid &&
             state.particles.phase[i] == soil_phase)
           x0[state.particles.id[i]] = state.particles.x[i];
-      sph::ParticleSet<2> after;
-      run_sph(state, stem.str(), sph_case, staged, run, rec, after);
-      sph_seconds += rec.sph_seconds;
-
       // Particles -> mesh (map_back_to_mesh): porosity, displacement and
       // effective stress per cell; the conductivity follows the void ratio
       // (Kozeny-Carman).
-      if (problem.conductivity_factor.empty())
-        problem.conductivity_factor.assign(n_cells, 1.0);
-      const auto &R = state.description.domain;
-      for (const auto &m : map_back_to_mesh(problem,
-                                            after,
-                                            soil_phase,
-                                            x0,
-                                            sph_case.h_factor * sph_case.dp,
-                                            R))
+      const auto &R        = state.description.domain;
+      auto        map_back = [&](const sph::ParticleSet<2> &particles) {
+        if (problem.conductivity_factor.empty())
+          problem.conductivity_factor.assign(n_cells, 1.0);
+        for (const auto &m : map_back_to_mesh(problem,
+                                              particles,
+                                              soil_phase,
+                                              x0,
+                                              sph_case.h_factor * sph_case.dp,
+                                              R))
+          {
+            const auto &soil = problem.soil(m.material_id);
+            const auto  id   = m.cell;
+            porosity[id]     = m.porosity;
+            disp_x[id]       = m.ux;
+            disp_z[id]       = m.uz;
+            stress_xx[id]    = m.stress_xx;
+            stress_zz[id]    = m.stress_zz;
+            stress_xz[id]    = m.stress_xz;
+            const double f = kozeny_carman_ratio(m.porosity / (1 - m.porosity),
+                                                 soil.void_ratio);
+            problem.conductivity_factor[id] = f;
+            k_factor[id]                    = f;
+          }
+        if (bubble_field)
+          bubble_field->set_base_conductivity_factor(
+            std::vector<double>(k_factor.begin(), k_factor.end()));
+      };
+
+      // The two-way staggered exchange (Exchange interval): the SPH's
+      // ground to the mesh, one FEM step at the hand-off's boundary heads,
+      // the FEM's new heads to the cut faces.  The FEM's time goes on by
+      // the hold; the air-bubble field is not advanced in these steps.
+      std::unique_ptr<CsvTable> exchanges;
+      if (staged.exchange_interval > 0)
         {
-          const auto &soil = problem.soil(m.material_id);
-          const auto  id   = m.cell;
-          porosity[id]     = m.porosity;
-          disp_x[id]       = m.ux;
-          disp_z[id]       = m.uz;
-          stress_xx[id]    = m.stress_xx;
-          stress_zz[id]    = m.stress_zz;
-          stress_xz[id]    = m.stress_xz;
-          const double f =
-            kozeny_carman_ratio(m.porosity / (1 - m.porosity), soil.void_ratio);
-          problem.conductivity_factor[id] = f;
-          k_factor[id]                    = f;
+          exchanges = std::make_unique<CsvTable>(
+            run.file(stem.str() + "_exchanges.csv"),
+            std::vector<std::string>{"sph_time_s",
+                                     "fem_time_s",
+                                     "fem_converged",
+                                     "fem_iterations",
+                                     "segments",
+                                     "max_head_change_m",
+                                     "mean_head_change_m",
+                                     "fem_wall_s"},
+            std::vector<std::string>{
+              "two-way exchanges of the hold: the FEM step with the SPH's "
+              "porosity and the change of the cut faces' heads it gave"});
+          run.add_file(stem.str() + "_exchanges.csv",
+                       "two-way exchanges of a hand-off's hold (FEM step, "
+                       "change of the cut faces' heads)");
         }
-      if (bubble_field)
-        bubble_field->set_base_conductivity_factor(
-          std::vector<double>(k_factor.begin(), k_factor.end()));
+      auto exchange = [&](sph::Solver<2> &solver) {
+        const auto started = std::chrono::steady_clock::now();
+        map_back(solver.particles());
+        problem.boundary_time = t;
+        fem::StepStatistics st;
+        try
+          {
+            st = problem.step(staged.exchange_interval);
+          }
+        catch (...)
+          {
+            problem.boundary_time = std::numeric_limits<double>::quiet_NaN();
+            throw;
+          }
+        problem.boundary_time = std::numeric_limits<double>::quiet_NaN();
+        CutFaceUpdate u;
+        if (st.converged)
+          u = update_cut_face_heads(problem, state, solver, staged.ramp_time);
+        else
+          ++rec.failed_exchanges;
+        ++rec.exchanges;
+        rec.max_exchange_head_change =
+          std::max(rec.max_exchange_head_change, u.max_head_change);
+        exchanges->add_row({solver.time(),
+                            problem.time(),
+                            st.converged ? 1.0 : 0.0,
+                            double(st.nonlinear_iterations),
+                            double(u.segments),
+                            u.max_head_change,
+                            u.mean_head_change,
+                            std::chrono::duration<double>(
+                              std::chrono::steady_clock::now() - started)
+                              .count()});
+        exchanges->flush();
+      };
+
+      sph::ParticleSet<2> after;
+      run_sph(state, stem.str(), sph_case, staged, run, rec, after, exchange);
+      sph_seconds += rec.sph_seconds;
+      map_back(after);
 
       table.add_row({double(records.size() + 1),
                      rec.fem_time,
@@ -649,6 +739,9 @@ namespace seepfail::coupling
          {"sph_failure_time_s", r.failed ? r.failure_time : -1.0},
          {"sph_delta_H_at_failure_m", r.failed ? r.sph_delta_h : -1.0},
          {"sph_max_uplift_m", r.max_uplift},
+         {"exchanges", r.exchanges},
+         {"failed_exchanges", r.failed_exchanges},
+         {"max_exchange_head_change_m", r.max_exchange_head_change},
          {"sph_wall_s", r.sph_seconds}});
     run.set_result("staged_handoffs", list);
     run.set_result("staged_n_handoffs", records.size());

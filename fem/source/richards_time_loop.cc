@@ -23,9 +23,11 @@ namespace seepfail::fem
   RichardsProblem<dim>::step(double dt)
   {
     StepStatistics stats;
-    const double   t_new = current_time + dt;
-    const double   omega = parameters.solver.relaxation;
-    auto           saved = nodes;
+    // the boundary data's time (boundary_time while it is set)
+    const double t_new =
+      std::isfinite(boundary_time) ? boundary_time : current_time + dt;
+    const double omega = parameters.solver.relaxation;
+    auto         saved = nodes;
     for (auto &n : nodes)
       n.second.switches = 0;
     update_boundary_nodes(t_new, false);
@@ -175,8 +177,8 @@ namespace seepfail::fem
       diff -= old;
       stats.step_change = diff.linfty_norm();
     }
-    psi_old        = psi;
-    current_time   = t_new;
+    psi_old = psi;
+    current_time += dt;
     last_step_size = dt;
     ++n_steps;
     return stats;

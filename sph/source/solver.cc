@@ -10,6 +10,8 @@
 #include <cmath>
 #include <limits>
 #include <sstream>
+#include <stdexcept>
+#include <string>
 
 namespace seepfail::sph
 {
@@ -174,6 +176,28 @@ namespace seepfail::sph
   Solver<dim>::sort_particles()
   {
     grid.sort(ps);
+  }
+
+  template <int dim>
+  void
+  Solver<dim>::set_pressure_table(const std::size_t   k,
+                                  std::vector<double> times,
+                                  std::vector<double> pressures,
+                                  const double        density)
+  {
+    if (k >= prm.pressure_boundaries.size())
+      throw std::out_of_range(
+        "SPH: pressure boundary " + std::to_string(k) + " does not exist (" +
+        std::to_string(prm.pressure_boundaries.size()) + " boundaries)");
+    if (times.empty() || times.size() != pressures.size() ||
+        !std::is_sorted(times.begin(), times.end()) || !(density > 0))
+      throw std::invalid_argument(
+        "SPH: a pressure table needs as many pressures as times, at least "
+        "one, times increasing, and a positive density");
+    auto &b     = prm.pressure_boundaries[k];
+    b.times     = std::move(times);
+    b.pressures = std::move(pressures);
+    b.density   = density;
   }
 
   template <int dim>

@@ -59,11 +59,24 @@ namespace
     fem::SeepageParameters  p;
     fem::RichardsProblem<2> problem;
 
-    SteadyTank(const coupling::Case &c, const double dH)
+    SteadyTank(const coupling::Case &c,
+               const double          dH,
+               const std::function<double(const dealii::Point<2> &)>
+                 &conductivity_factor = {})
         : p(with_head(c.fem(), dH))
         , problem(p, MPI_COMM_SELF)
     {
       problem.setup();
+      if (conductivity_factor)
+        for (const auto &cell :
+             problem.get_dof_handler().active_cell_iterators())
+          {
+            problem.conductivity_factor.resize(
+              problem.get_dof_handler().get_triangulation().n_active_cells(),
+              1.0);
+            problem.conductivity_factor[cell->active_cell_index()] =
+              conductivity_factor(cell->center());
+          }
       problem.run([] {});
     }
 
@@ -263,6 +276,86 @@ TEST(StagedHandOff, MapsPorosityDisplacementAndStressBackToTheMesh)
             << 100 * worst_h << " % off the geostatic state\n";
 }
 
+// The two-way exchange (Staged / Exchange interval) on the seeded state.
+// Unchanged ground: the FEM heads are the cut faces' heads (no change).
+// Loosened ground: Terzaghi's prism next to the pile (x in [0, D/2], z in
+// [-D, 0], D = 50 mm) four times as permeable, as the map-back makes a
+// loosened prism (Kozeny-Carman, e 0.92 -> 1.4).  The exchange's FEM steps
+// (backward Euler, dt = 0.1 s, the hand-off's boundary heads) must reach the
+// steady seepage of that ground: the saturated tank's diffusion time S_s
+// L^2 / K = 1e-5 * 0.3^2 / 8.5e-5 = 0.01 s, so that each step leaves about
+// 1/(1 + dt/tau) = 10 % of the change to come and five steps 1e-5 of it.
+// The reference is an independent steady solve with the same conductivity.
+// Series resistance: less resistance downstream lowers the heads between
+// the reservoir and the prism, so the cut faces' heads fall.
+TEST(StagedHandOff,
+     TwoWayExchangeGivesTheCutFacesTheSteadyHeadsOfTheChangedGround)
+{
+  const auto c = staged_case();
+  SteadyTank tank(c, 0.13);
+  auto       staged            = c.staged();
+  staged.initial_pore_pressure = "fem";
+  coupling::HandOffRegion r;
+  ASSERT_TRUE(
+    coupling::find_hand_off_region(tank.problem, tank.p, staged, 0.93, r));
+  const auto s =
+    coupling::seed_hand_off(tank.problem, tank.p, c.sph(), staged, r);
+  sph::Solver<2> solver(s.prm, s.phases, s.particles);
+  const auto u0 = coupling::update_cut_face_heads(tank.problem, s, solver, 0);
+  EXPECT_GE(u0.segments, 5u);
+  EXPECT_LT(u0.max_head_change, 1e-9);
+
+  const auto prism = [](const dealii::Point<2> &x) {
+    return x[0] > 0 && x[0] < 0.025 && x[1] > -0.05 && x[1] < 0 ? 4.0 : 1.0;
+  };
+  tank.problem.conductivity_factor.assign(
+    tank.problem.get_dof_handler().get_triangulation().n_active_cells(),
+    1.0);
+  unsigned loosened = 0;
+  for (const auto &cell :
+       tank.problem.get_dof_handler().active_cell_iterators())
+    if ((tank.problem.conductivity_factor[cell->active_cell_index()] =
+           prism(cell->center())) > 1)
+      ++loosened;
+  ASSERT_GT(loosened, 2u);
+  tank.problem.boundary_time = 0;
+  coupling::CutFaceUpdate u;
+  double                  first_change = 0;
+  for (int k = 0; k < 5; ++k)
+    {
+      ASSERT_TRUE(tank.problem.step(0.1).converged);
+      u = coupling::update_cut_face_heads(tank.problem, s, solver, 0);
+      if (k == 0)
+        first_change = u.mean_head_change;
+    }
+  SteadyTank   reference(c, 0.13, prism);
+  const double rgw   = 1000 * 9.81;
+  double       worst = 0, total_change = 0;
+  unsigned     n  = 0;
+  const auto  &pb = solver.parameters().pressure_boundaries;
+  for (std::size_t k = 0; k < s.segment_points.size(); ++k)
+    {
+      const auto &pt = s.segment_points[k];
+      if (!std::isfinite(pt[0]))
+        continue;
+      double               psi;
+      dealii::Tensor<1, 2> g;
+      ASSERT_TRUE(
+        reference.problem.evaluate(dealii::Point<2>(pt[0], pt[1]), psi, g));
+      worst = std::max(worst, std::abs(pb[k].pressures.back() / rgw - psi));
+      total_change += pb[k].pressures.back() / rgw -
+                      s.prm.pressure_boundaries[k].pressures.back() / rgw;
+      ++n;
+    }
+  std::cout << "two-way exchange: " << n << " cut-face segments, mean head "
+            << "change " << 1e3 * total_change / n << " mm (first step "
+            << 1e3 * first_change << " mm), worst against the steady "
+            << "heads of the loosened ground " << 1e3 * worst << " mm\n";
+  EXPECT_LT(total_change / n, -1e-4); // the heads fall, by more than 0.1 mm
+  EXPECT_LT(worst, 1e-3 * std::abs(total_change / n));
+  EXPECT_LT(u.max_head_change, 1e-4 * std::abs(total_change / n));
+}
+
 // The staged analysis of the seed's sheet-pile test, loose sand (apps/cases/
 // staged_sheet_pile_loose.prm; its header says how it is set up).  Seed P1
 // Table 2.1.1: dH_cr = 142 mm.  The full-domain SPH of the same tank at the
@@ -432,6 +525,56 @@ TEST(StagedHolding, BubblesStartHandOffsAtTheHeldHeadAsTheFSFalls)
       fs_before  = fs;
       gas_before = gm;
     }
+}
+
+// The two-way exchange in a staged run: the loose case's first hand-off
+// (125 mm) held 0.1 s with an exchange every 0.03 s.  Three exchanges, each
+// a converged FEM step of 0.03 s at the hand-off's heads (the FEM's time
+// goes on by the hold), each changing the cut faces' heads by less than a
+// millimetre (the ground at rest: 0.78 mm of uplift in 0.8 s), and the
+// hold still stands.
+TEST(StagedSheetPile, TwoWayExchangesDuringAHold)
+{
+  const auto c = staged_case([](std::string t) {
+    return std::regex_replace(t,
+                              std::regex("set Hold time               = 0.8"),
+                              "set Hold time = 0.1\n  set Exchange interval = "
+                              "0.03\n  set Maximum hand-offs = 1");
+  });
+  ASSERT_NEAR(c.staged().exchange_interval, 0.03, 1e-12);
+  const fs::path dir = scratch("exchange");
+  RunDirectory   run(dir, "staged", "test");
+  coupling::run_case(c, run, MPI_COMM_SELF);
+  const auto &res = run.results();
+  const auto &h   = res.at("staged_handoffs");
+  ASSERT_EQ(h.size(), 1u);
+  EXPECT_EQ(h[0].at("exchanges").get<unsigned>(), 3u);
+  EXPECT_EQ(h[0].at("failed_exchanges").get<unsigned>(), 0u);
+  EXPECT_FALSE(h[0].at("sph_failed").get<bool>());
+  const double  t0 = h[0].at("fem_time_s").get<double>();
+  std::ifstream in(dir / "handoff_01_exchanges.csv");
+  ASSERT_TRUE(in.good());
+  std::string line;
+  int         rows = 0;
+  while (std::getline(in, line))
+    {
+      if (line.empty() || line[0] == '#' || line[0] == 's')
+        continue; // comment, header
+      std::vector<double> v;
+      std::stringstream   ls(line);
+      std::string         item;
+      while (std::getline(ls, item, ','))
+        v.push_back(std::stod(item));
+      ASSERT_EQ(v.size(), 8u) << line;
+      ++rows;
+      EXPECT_NEAR(v[0], 0.03 * rows, 1e-9);      // SPH time
+      EXPECT_NEAR(v[1], t0 + 0.03 * rows, 1e-6); // FEM time
+      EXPECT_EQ(v[2], 1.0);                      // converged
+      EXPECT_GE(v[4], 5.0);                      // segments updated
+      EXPECT_LT(v[5], 1e-3);                     // max head change [m]
+      EXPECT_GT(v[5], 0.0);
+    }
+  EXPECT_EQ(rows, 3);
 }
 
 TEST(StagedSheetPile, FailsWithinTenPercentOfTheExperiment)

@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 
 using namespace seepfail::fem;
@@ -50,6 +51,68 @@ TEST_P(RichardsProblem3D, TransientRechargeRunsAndConservesWater)
 INSTANTIATE_TEST_SUITE_P(TransientMethods,
                          RichardsProblem3D,
                          testing::Values("picard", "newton"));
+
+// RichardsProblem::boundary_time (the staged analysis' exchanges during an
+// SPH hold): the step takes the hydrograph at that time, not at its end,
+// while the time advances.  A saturated column 1 x 1 m between a total head
+// rising linearly 1 -> 2 m over 100 s on the left and 1 m on the right:
+// after a step of 10 s at boundary_time = 0 the left face has the head 1 m
+// (psi = 0.5 m at z = 0.5 m), without it 1.1 m; the water balance closes
+// (at rest when frozen: head 1 m on both faces).
+TEST(RichardsProblem2D, BoundaryTimeHoldsTheHydrographWhileTheTimeAdvances)
+{
+  const auto p = test_support::parse_case(R"(
+    subsection Mesh
+      set Lower corner = 0, 0
+      set Upper corner = 1, 1
+      set Subdivisions = 8, 8
+    end
+    subsection Soil 1
+      set Physical groups = domain
+      set Saturated conductivity = 1e-4
+      set Porosity = 0.3
+      set Specific storage = 1e-4
+    end
+    subsection Boundary 1
+      set Physical groups = left
+      set Type = total head
+      set Hydrograph = 0:1, 100:2
+    end
+    subsection Boundary 2
+      set Physical groups = right
+      set Type = total head
+      set Hydrograph = 0:1
+    end
+    subsection Time
+      set Mode = transient
+      set End time = 100
+      set Initial water table = 1
+    end
+    subsection Nonlinear solver
+      set Tolerance = 1e-10
+    end
+  )");
+  for (const bool frozen : {true, false})
+    {
+      RichardsProblem<2> problem(p, MPI_COMM_SELF);
+      problem.setup();
+      if (frozen)
+        problem.boundary_time = 0;
+      ASSERT_TRUE(problem.step(10).converged);
+      EXPECT_NEAR(problem.time(), 10, 1e-12);
+      double               psi;
+      dealii::Tensor<1, 2> g;
+      ASSERT_TRUE(problem.evaluate(dealii::Point<2>(0, 0.5), psi, g));
+      EXPECT_NEAR(psi, frozen ? 0.5 : 0.6, 1e-9) << "frozen " << frozen;
+      if (frozen) // head 1 m on both faces: the column stays at rest
+        EXPECT_LT(std::abs(problem.water_balance().inflow), 1e-12);
+      else
+        {
+          EXPECT_GT(problem.water_balance().inflow, 1e-6);
+          EXPECT_LT(problem.water_balance().relative_error(), 1e-6);
+        }
+    }
+}
 
 TEST(SeepageAnalysis, WritesFieldsCsvAndKeyResults)
 {

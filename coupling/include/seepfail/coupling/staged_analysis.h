@@ -27,6 +27,7 @@
 #include <deal.II/base/mpi.h>
 #include <deal.II/base/parameter_handler.h>
 
+#include <array>
 #include <cstdint>
 #include <map>
 #include <string>
@@ -77,6 +78,12 @@ namespace seepfail::coupling
     /** With the hydrostatic start: time over which the cut faces' heads go
      *  from hydrostatic to the FEM's [s]. */
     double ramp_time = 0.02;
+    /** Two-way staggered exchange during a hold: every this much SPH time
+     *  [s] the soil's porosity is mapped back to the mesh (Kozeny-Carman
+     *  conductivity), the FEM re-solves the seepage at the hand-off's
+     *  boundary heads and the cut faces take its new heads (over the ramp
+     *  time).  0: one-way, the hand-off's heads held for the whole hold. */
+    double exchange_interval = 0;
     /** "inflow only": a face of the region across which the FEM seepage
      *  leaves is moved out to the mesh boundary; "any": every face may cut
      *  the ground. */
@@ -168,7 +175,32 @@ namespace seepfail::coupling
     double   upstream_level      = 0; ///< free-water level upstream [m]
     double   tailwater_level     = 0; ///< free-water level downstream [m]
     unsigned n_pressure_segments = 0;
+    /** Per pressure boundary: the point (x, z) [m] of the FEM head it
+     *  carries, NaN for the free-water layers (p = 0 at their level). */
+    std::vector<std::array<double, 2>> segment_points;
+    double water_density = 1000; ///< of the SPH's water [kg/m^3]
   };
+
+  /** @brief What one two-way exchange changed on the cut faces. */
+  struct CutFaceUpdate
+  {
+    unsigned segments         = 0; ///< boundaries updated
+    double   max_head_change  = 0; ///< max |h_new - h_old| over them [m]
+    double   mean_head_change = 0; ///< mean of h_new - h_old [m]
+  };
+
+  /**
+   * @brief Give the cut faces of a running hand-off SPH the current FEM
+   *        heads of @p problem: each segment's pressure at its reference
+   *        level goes linearly from its value now to rho_w g psi(x_s, z_s)
+   *        over @p ramp_time [s], its head density to rho_w (1 - dh/dz)
+   *        (as seed_hand_off sets them).
+   */
+  CutFaceUpdate
+  update_cut_face_heads(const fem::RichardsProblem<2> &problem,
+                        const HandOffState            &state,
+                        sph::Solver<2>                &solver,
+                        double                         ramp_time);
 
   /**
    * @brief The region the criterion of @p staged picks now, or none.

@@ -36,6 +36,7 @@
 #include <deal.II/lac/vector.h>
 
 #include <functional>
+#include <limits>
 #include <map>
 #include <memory>
 #include <vector>
@@ -138,6 +139,13 @@ namespace seepfail::fem
      *         (before any output of that step), e.g. to advance the
      *         air-bubble field with the new seepage state. */
     std::function<void(double)> after_step;
+    /**
+     * @brief If finite, step() takes the boundary data (hydrographs,
+     *        fluxes) at this time [s] instead of at the step's end, while
+     *        the time still advances: the staged analysis re-solves the
+     *        seepage during an SPH hold with the heads of the hand-off.
+     */
+    double boundary_time = std::numeric_limits<double>::quiet_NaN();
 
     /** @brief The conductivity factor of @p cell (1 if none is set). */
     template <typename CellIterator>

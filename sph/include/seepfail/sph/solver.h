@@ -312,6 +312,20 @@ namespace seepfail::sph
     {
       return timing;
     }
+    /**
+     * @brief Replace the pressure table and the head density of pressure
+     *        boundary @p k (its box, phase and porosity stay): the staged
+     *        analysis feeds the FEM's updated heads to a running SPH.
+     * @throws std::out_of_range for an unknown @p k,
+     *         std::invalid_argument for a table that is empty, of unequal
+     *         lengths or not increasing in time.
+     */
+    void
+    set_pressure_table(std::size_t         k,
+                       std::vector<double> times,
+                       std::vector<double> pressures,
+                       double              density);
+
     /** @brief Reset the accumulated timings. */
     void
     reset_timings()
