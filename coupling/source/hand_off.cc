@@ -70,15 +70,22 @@ namespace seepfail::coupling
       double x0, z0, x1, z1;
     };
 
+    /** The mesh's bounding box; with Terzaghi's prism on, its top is the
+     *  case's ground level (the flat ground the region is seeded to), not
+     *  the highest vertex of a mesh moved with the SPH's ground (Staged /
+     *  Move mesh: a heaved prism 1 mm above it shifted the lattice and the
+     *  free-water levels of the next hand-off by 10-14 mm). */
     Bounds
     mesh_bounds(const fem::RichardsProblem<2> &problem)
     {
       const auto bb = dealii::GridTools::compute_bounding_box(
         problem.get_dof_handler().get_triangulation());
+      const auto &post = problem.parameters.post;
       return {bb.get_boundary_points().first[0],
               bb.get_boundary_points().first[1],
               bb.get_boundary_points().second[0],
-              bb.get_boundary_points().second[1]};
+              post.prism ? post.ground_level
+                         : bb.get_boundary_points().second[1]};
     }
 
     /** psi [m] and grad h at @p x, z; throws naming @p what if outside. */
@@ -145,6 +152,53 @@ namespace seepfail::coupling
         ++u.segments;
       }
     u.mean_head_change = u.segments ? sum / u.segments : 0.0;
+    return u;
+  }
+
+  std::vector<dealii::Tensor<1, 2>>
+  ground_displacement(const fem::RichardsProblem<2> &problem,
+                      const std::vector<MappedCell> &cells)
+  {
+    const auto &tria = problem.get_dof_handler().get_triangulation();
+    std::vector<const MappedCell *> of_cell(tria.n_active_cells(), nullptr);
+    for (const auto &m : cells)
+      if (m.cell < of_cell.size())
+        of_cell[m.cell] = &m;
+    std::vector<dealii::Tensor<1, 2>> u(tria.n_vertices());
+    std::vector<unsigned int>         count(tria.n_vertices(), 0);
+    std::vector<bool>                 fixed(tria.n_vertices(), false);
+    for (const auto &cell : tria.active_cell_iterators())
+      {
+        const MappedCell *m = of_cell[cell->active_cell_index()];
+        for (const auto v : cell->vertex_indices())
+          {
+            const unsigned int k = cell->vertex_index(v);
+            ++count[k];
+            if (m)
+              {
+                u[k][0] += m->ux;
+                u[k][1] += m->uz;
+              }
+          }
+        for (const auto f : cell->face_indices())
+          if (cell->at_boundary(f))
+            {
+              const auto           face = cell->face(f);
+              const auto           t    = face->vertex(1) - face->vertex(0);
+              dealii::Tensor<1, 2> n;
+              n[0] = t[1];
+              n[1] = -t[0];
+              n /= n.norm();
+              if (n * (face->center() - cell->center()) < 0)
+                n = -n; // outward
+              if (!(n[1] > 0.5))
+                for (unsigned int v = 0; v < 2; ++v)
+                  fixed[face->vertex_index(v)] = true;
+            }
+      }
+    for (unsigned int k = 0; k < u.size(); ++k)
+      u[k] =
+        fixed[k] || count[k] == 0 ? dealii::Tensor<1, 2>() : u[k] / count[k];
     return u;
   }
 
@@ -470,7 +524,7 @@ namespace seepfail::coupling
         // (FillRegion::level_top), so that the mean level is the head.
         double psi_s;
         if (!problem.evaluate(dealii::Point<2>(xc, zg - 1e-6 * dp), psi_s, gh))
-          psi_s = psi + 0.5 * dp;
+          psi_s = psi - 0.5 * dp;    // hydrostatic from half a row down
         const double h = psi_s + zg; // total head at the surface
         if (h > zg + 0.25 * dp)
           {

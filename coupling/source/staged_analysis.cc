@@ -188,6 +188,18 @@ namespace seepfail::coupling
                       "this length at the hand-off's boundary heads) and the "
                       "cut faces take its new heads over the ramp time; 0: "
                       "one-way (the hand-off's heads held)");
+    // Off by default: on the loose sheet pile the moved mesh's kink at the
+    // region's edge (the move fades to zero over one cell) gave the FEM an
+    // outward flux across the next hand-off's upstream cut face near the
+    // ground, so that its region grew to the whole tank.
+    prm.declare_entry("Move mesh",
+                      "false",
+                      Bool(),
+                      "Move the FEM mesh with the ground the SPH deformed, "
+                      "at each mapping back (exchanges and the end of a "
+                      "hold): vertices by the mean displacement of their "
+                      "cells, the walls, the pile and the floor fixed, the "
+                      "ground surface free");
     prm.declare_entry("Cut faces",
                       "inflow only",
                       Selection("inflow only|any"),
@@ -226,6 +238,7 @@ namespace seepfail::coupling
     initial_pore_pressure  = prm.get("Initial pore pressure");
     ramp_time              = prm.get_double("Ramp time");
     exchange_interval      = prm.get_double("Exchange interval");
+    move_mesh              = prm.get_bool("Move mesh");
     cut_faces              = prm.get("Cut faces");
     measured_critical_head = prm.get_double("Measured critical head");
     const std::string r    = prm.get("Region");
@@ -289,7 +302,9 @@ namespace seepfail::coupling
       double        upstream_level = 0, tailwater_level = 0;
       unsigned long steps     = 0;
       unsigned      exchanges = 0, failed_exchanges = 0; ///< two-way
-      double        max_exchange_head_change = 0;        ///< [m]
+      double        max_mesh_move            = 0; ///< largest vertex move [m]
+      double        mesh_move_fraction       = 1; ///< smallest part applied
+      double        max_exchange_head_change = 0; ///< [m]
     };
 
     /** Run the SPH of one hand-off; writes handoff_NN_* files. */
@@ -564,16 +579,40 @@ namespace seepfail::coupling
       // Particles -> mesh (map_back_to_mesh): porosity, displacement and
       // effective stress per cell; the conductivity follows the void ratio
       // (Kozeny-Carman).
-      const auto &R        = state.description.domain;
-      auto        map_back = [&](const sph::ParticleSet<2> &particles) {
+      const auto &R = state.description.domain;
+      // The mesh's move in this hand-off so far, per vertex.
+      std::vector<dealii::Tensor<1, 2>> moved(
+        problem.get_dof_handler().get_triangulation().n_vertices());
+      auto map_back = [&](const sph::ParticleSet<2> &particles) {
         if (problem.conductivity_factor.empty())
           problem.conductivity_factor.assign(n_cells, 1.0);
-        for (const auto &m : map_back_to_mesh(problem,
-                                              particles,
-                                              soil_phase,
-                                              x0,
-                                              sph_case.h_factor * sph_case.dp,
-                                              R))
+        const auto cells = map_back_to_mesh(problem,
+                                            particles,
+                                            soil_phase,
+                                            x0,
+                                            sph_case.h_factor * sph_case.dp,
+                                            R);
+        if (staged.move_mesh)
+          {
+            auto   step    = ground_displacement(problem, cells);
+            double largest = 0;
+            for (std::size_t k = 0; k < step.size(); ++k)
+              {
+                step[k] -= moved[k];
+                largest = std::max(largest, step[k].norm());
+              }
+            if (largest > 0)
+              {
+                const double fraction = problem.move_vertices(step);
+                for (std::size_t k = 0; k < step.size(); ++k)
+                  moved[k] += fraction * step[k];
+                rec.mesh_move_fraction =
+                  std::min(rec.mesh_move_fraction, fraction);
+              }
+            for (const auto &u : moved)
+              rec.max_mesh_move = std::max(rec.max_mesh_move, u.norm());
+          }
+        for (const auto &m : cells)
           {
             const auto &soil = problem.soil(m.material_id);
             const auto  id   = m.cell;
@@ -742,6 +781,8 @@ namespace seepfail::coupling
          {"exchanges", r.exchanges},
          {"failed_exchanges", r.failed_exchanges},
          {"max_exchange_head_change_m", r.max_exchange_head_change},
+         {"max_mesh_move_m", r.max_mesh_move},
+         {"mesh_move_fraction", r.mesh_move_fraction},
          {"sph_wall_s", r.sph_seconds}});
     run.set_result("staged_handoffs", list);
     run.set_result("staged_n_handoffs", records.size());

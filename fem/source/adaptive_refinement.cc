@@ -12,6 +12,7 @@
 #include <deal.II/base/quadrature_lib.h>
 #include <deal.II/distributed/grid_refinement.h>
 #include <deal.II/distributed/solution_transfer.h>
+#include <deal.II/dofs/dof_tools.h>
 #include <deal.II/numerics/error_estimator.h>
 
 #include <iostream>
@@ -146,6 +147,80 @@ namespace seepfail::fem
     return true;
   }
 
+  template <int dim>
+  double
+  RichardsProblem<dim>::move_vertices(
+    const std::vector<Tensor<1, dim>> &displacement)
+  {
+    AssertThrow(Utilities::MPI::n_mpi_processes(comm) == 1,
+                ExcMessage("RichardsProblem::move_vertices: one process only"));
+    AssertThrow(displacement.size() == triangulation.n_vertices(),
+                ExcMessage("RichardsProblem::move_vertices: one displacement "
+                           "per vertex is needed"));
+    const std::vector<Point<dim>> original = triangulation.get_vertices();
+    std::vector<double>           area(triangulation.n_active_cells());
+    for (const auto &cell : triangulation.active_cell_iterators())
+      area[cell->active_cell_index()] = cell->measure();
+    const auto place = [&](const double scale) {
+      std::vector<bool> done(original.size(), false);
+      for (const auto &cell : triangulation.active_cell_iterators())
+        for (const auto v : cell->vertex_indices())
+          {
+            const unsigned int k = cell->vertex_index(v);
+            if (done[k])
+              continue;
+            done[k]         = true;
+            cell->vertex(v) = original[k] + scale * displacement[k];
+          }
+      // A vertex hanging on a coarser neighbour's edge (or face) goes back
+      // to its middle, so that the cells still meet.
+      for (const auto &cell : triangulation.active_cell_iterators())
+        for (const auto f : cell->face_indices())
+          if (!cell->at_boundary(f) && cell->neighbor(f)->has_children())
+            {
+              const auto face = cell->face(f);
+              if constexpr (dim == 2)
+                face->child(0)->vertex(1) =
+                  0.5 * (face->vertex(0) + face->vertex(1));
+              else
+                {
+                  Point<dim> centre;
+                  for (unsigned int c = 0; c < 4; ++c)
+                    centre += 0.25 * face->vertex(c);
+                  face->child(0)->vertex(3) = centre;
+                  for (unsigned int e = 0; e < 4; ++e)
+                    face->line(e)->child(0)->vertex(1) =
+                      0.5 *
+                      (face->line(e)->vertex(0) + face->line(e)->vertex(1));
+                }
+            }
+      for (const auto &cell : triangulation.active_cell_iterators())
+        if (!(cell->measure() > 0.2 * area[cell->active_cell_index()]))
+          return false;
+      return true;
+    };
+    double scale = 1;
+    for (int attempt = 0; attempt <= 6 && !place(scale); ++attempt)
+      scale = attempt < 6 ? 0.5 * scale : 0.0;
+    if (scale == 0)
+      place(0.0);
+    // What depends on the geometry: the lumped weights and the positions of
+    // the boundary nodes (their heads psi = h - z, imposed at the next
+    // step); the AMG hierarchy is rebuilt with the next matrix.
+    build_assembly_cache();
+    std::map<types::global_dof_index, Point<dim>> support;
+    DoFTools::map_dofs_to_support_points(mapping, dof_handler, support);
+    for (auto &[i, node] : nodes)
+      node.point = support.at(i);
+    if (linear_solver)
+      linear_solver->reset();
+    return scale;
+  }
+
+  template double
+  RichardsProblem<2>::move_vertices(const std::vector<Tensor<1, 2>> &);
+  template double
+  RichardsProblem<3>::move_vertices(const std::vector<Tensor<1, 3>> &);
   template void
   RichardsProblem<2>::refine_mesh();
   template void

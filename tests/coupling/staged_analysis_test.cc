@@ -527,21 +527,119 @@ TEST(StagedHolding, BubblesStartHandOffsAtTheHeldHeadAsTheFSFalls)
     }
 }
 
+// The mesh moved with the ground (Staged / Move mesh): Terzaghi's prism
+// (x in [0, D/2], z in [-D, 0], D = 50 mm) raised by 2 mm, as a prism
+// heaves before it fails, given as the mapped-back cells' displacement.  A
+// vertex whose cells all lie in the prism rises by 2 mm, one on the pile's
+// slit, the tank's walls or floor stays, the ground surface outside the
+// prism stays, no cell loses area beyond the move.  The FEM goes on on the
+// moved mesh: a step converges, and the ground's nodes take the tailwater's
+// head at their new height, psi = h_tail - z (the total-head condition).
+TEST(StagedHandOff, MovesTheMeshWithTheGround)
+{
+  const auto  c = staged_case();
+  SteadyTank  tank(c, 0.13);
+  const auto &tria     = tank.problem.get_dof_handler().get_triangulation();
+  const auto  in_prism = [](const dealii::Point<2> &x) {
+    return x[0] > 0 && x[0] < 0.025 && x[1] > -0.05 && x[1] < 0;
+  };
+  std::vector<coupling::MappedCell> cells;
+  for (const auto &cell : tria.active_cell_iterators())
+    if (in_prism(cell->center()))
+      {
+        coupling::MappedCell m;
+        m.cell = cell->active_cell_index();
+        m.uz   = 0.002;
+        cells.push_back(m);
+      }
+  ASSERT_GT(cells.size(), 2u);
+  const auto u = coupling::ground_displacement(tank.problem, cells);
+  ASSERT_EQ(u.size(), tria.n_vertices());
+  // which vertices have all their cells in the prism / touch it
+  std::vector<int>  n_all(tria.n_vertices(), 0), n_in(tria.n_vertices(), 0);
+  std::vector<bool> on_boundary(tria.n_vertices(), false);
+  for (const auto &cell : tria.active_cell_iterators())
+    {
+      for (const auto v : cell->vertex_indices())
+        {
+          ++n_all[cell->vertex_index(v)];
+          n_in[cell->vertex_index(v)] += in_prism(cell->center());
+        }
+      for (const auto f : cell->face_indices())
+        if (cell->at_boundary(f))
+          for (unsigned int v = 0; v < 2; ++v)
+            on_boundary[cell->face(f)->vertex_index(v)] = true;
+    }
+  const std::vector<dealii::Point<2>> x0     = tria.get_vertices(); // a copy
+  unsigned                            raised = 0, surface = 0;
+  for (unsigned int k = 0; k < u.size(); ++k)
+    {
+      if (n_all[k] == 0)
+        continue;
+      const bool top  = std::abs(x0[k][1]) < 1e-9;
+      const bool pile = std::abs(x0[k][0]) < 1e-9 && x0[k][1] > -0.05 - 1e-9;
+      if (n_in[k] == 0 || pile || (on_boundary[k] && !top))
+        EXPECT_EQ(u[k].norm(), 0.0) << x0[k];
+      else if (n_in[k] == n_all[k])
+        {
+          EXPECT_NEAR(u[k][1], 0.002, 1e-15) << x0[k];
+          ++raised;
+          surface += top;
+        }
+      EXPECT_EQ(u[k][0], 0.0);
+    }
+  EXPECT_GT(raised, 2u);
+  EXPECT_GT(surface, 0u);
+  std::vector<double> area(tria.n_active_cells());
+  for (const auto &cell : tria.active_cell_iterators())
+    area[cell->active_cell_index()] = cell->measure();
+  EXPECT_EQ(tank.problem.move_vertices(u), 1.0);
+  for (unsigned int k = 0; k < u.size(); ++k)
+    if (n_all[k] > 0)
+      EXPECT_NEAR(tria.get_vertices()[k][1], x0[k][1] + u[k][1], 1e-15);
+  double smallest = 1e9;
+  for (const auto &cell : tria.active_cell_iterators())
+    smallest =
+      std::min(smallest, cell->measure() / area[cell->active_cell_index()]);
+  EXPECT_GT(smallest, 0.9);
+  // the FEM on the moved mesh: the downstream surface's total head is the
+  // tailwater's, 0.03 m above the ground's original level z = 0
+  ASSERT_TRUE(tank.problem.step(1.0).converged);
+  unsigned checked = 0;
+  for (unsigned int k = 0; k < u.size(); ++k)
+    if (u[k][1] > 0 && std::abs(x0[k][1]) < 1e-9) // raised ground
+      {
+        double                 psi;
+        dealii::Tensor<1, 2>   g;
+        const dealii::Point<2> p = tria.get_vertices()[k];
+        ASSERT_TRUE(tank.problem.evaluate(p, psi, g));
+        EXPECT_NEAR(psi, 0.03 - p[1], 1e-9) << p;
+        ++checked;
+      }
+  EXPECT_GT(checked, 0u);
+  std::cout << cells.size() << " prism cells raised 2 mm: " << raised
+            << " vertices moved (" << surface << " on the ground), smallest "
+            << "area ratio " << smallest << "\n";
+}
+
 // The two-way exchange in a staged run: the loose case's first hand-off
 // (125 mm) held 0.1 s with an exchange every 0.03 s.  Three exchanges, each
 // a converged FEM step of 0.03 s at the hand-off's heads (the FEM's time
 // goes on by the hold), each changing the cut faces' heads by less than a
 // millimetre (the ground at rest: 0.78 mm of uplift in 0.8 s), and the
-// hold still stands.
+// hold still stands; with Move mesh the mesh follows the ground (each vertex
+// by less than 2 mm, the whole move applied).
 TEST(StagedSheetPile, TwoWayExchangesDuringAHold)
 {
   const auto c = staged_case([](std::string t) {
     return std::regex_replace(t,
                               std::regex("set Hold time               = 0.8"),
                               "set Hold time = 0.1\n  set Exchange interval = "
-                              "0.03\n  set Maximum hand-offs = 1");
+                              "0.03\n  set Maximum hand-offs = 1\n  set "
+                              "Move mesh = true");
   });
   ASSERT_NEAR(c.staged().exchange_interval, 0.03, 1e-12);
+  ASSERT_TRUE(c.staged().move_mesh);
   const fs::path dir = scratch("exchange");
   RunDirectory   run(dir, "staged", "test");
   coupling::run_case(c, run, MPI_COMM_SELF);
@@ -551,6 +649,11 @@ TEST(StagedSheetPile, TwoWayExchangesDuringAHold)
   EXPECT_EQ(h[0].at("exchanges").get<unsigned>(), 3u);
   EXPECT_EQ(h[0].at("failed_exchanges").get<unsigned>(), 0u);
   EXPECT_FALSE(h[0].at("sph_failed").get<bool>());
+  // the mesh moved with the ground, by less than its uplift allows
+  const double move = h[0].at("max_mesh_move_m").get<double>();
+  EXPECT_GT(move, 0.0);
+  EXPECT_LT(move, 2e-3);
+  EXPECT_EQ(h[0].at("mesh_move_fraction").get<double>(), 1.0);
   const double  t0 = h[0].at("fem_time_s").get<double>();
   std::ifstream in(dir / "handoff_01_exchanges.csv");
   ASSERT_TRUE(in.good());

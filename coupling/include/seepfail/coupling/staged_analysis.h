@@ -84,6 +84,9 @@ namespace seepfail::coupling
      *  boundary heads and the cut faces take its new heads (over the ramp
      *  time).  0: one-way, the hand-off's heads held for the whole hold. */
     double exchange_interval = 0;
+    /** Move the mesh with the ground the SPH deformed (at each mapping
+     *  back: the exchanges and the end of a hold). */
+    bool move_mesh = false;
     /** "inflow only": a face of the region across which the FEM seepage
      *  leaves is moved out to the mesh boundary; "any": every face may cut
      *  the ground. */
@@ -243,6 +246,22 @@ namespace seepfail::coupling
                 const StagedParameters        &staged,
                 const HandOffRegion           &region,
                 const HandOffGas              *gas = nullptr);
+
+  struct MappedCell;
+
+  /**
+   * @brief The ground's displacement at the mesh vertices from the cells
+   *        the particles were mapped back to: per vertex the mean of its
+   *        cells' displacement (a cell outside the mapping counts as at
+   *        rest, so the move fades to zero at the region's edge), zero on
+   *        every boundary face whose outward normal is not upward (n_z <=
+   *        0.5: the walls, the pile's slit, the floor), free on the ground
+   *        surface.  Indexed by vertex index, for
+   *        fem::RichardsProblem::move_vertices.
+   */
+  std::vector<dealii::Tensor<1, 2>>
+  ground_displacement(const fem::RichardsProblem<2> &problem,
+                      const std::vector<MappedCell> &cells);
 
   /** One mesh cell's soil state mapped back from the particles. */
   struct MappedCell

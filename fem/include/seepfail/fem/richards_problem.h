@@ -111,6 +111,20 @@ namespace seepfail::fem
     bool
     solve_steady_adaptive();
 
+    /**
+     * @brief Move the mesh's vertices by @p displacement [m] (indexed by
+     *        vertex index, size n_vertices()), keeping the DoFs, psi and
+     *        the seepage-face state: the staged analysis moves the ground
+     *        the SPH deformed.  The move is halved (up to six times) until
+     *        every cell keeps a fifth of its area; hanging vertices are put
+     *        back at the middle of their parent's edge.  Serial meshes only
+     *        (one process); @p displacement must be zero where the mesh
+     *        boundary should stay (walls, the pile, the floor).
+     * @return the fraction of @p displacement applied (0: none).
+     */
+    double
+    move_vertices(const std::vector<dealii::Tensor<1, dim>> &displacement);
+
     /** @brief Kelly indicators of the last refine_mesh() [m] (per cell). */
     dealii::Vector<float> last_error_indicators;
 
