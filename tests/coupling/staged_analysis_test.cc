@@ -579,7 +579,9 @@ TEST(StagedHandOff, MovesTheMeshWithTheGround)
       const bool top  = std::abs(x0[k][1]) < 1e-9;
       const bool pile = std::abs(x0[k][0]) < 1e-9 && x0[k][1] > -0.05 - 1e-9;
       if (n_in[k] == 0 || pile || (on_boundary[k] && !top))
-        EXPECT_EQ(u[k].norm(), 0.0) << x0[k];
+        {
+          EXPECT_EQ(u[k].norm(), 0.0) << x0[k];
+        }
       else if (n_in[k] == n_all[k])
         {
           EXPECT_NEAR(u[k][1], 0.002, 1e-15) << x0[k];
@@ -596,7 +598,9 @@ TEST(StagedHandOff, MovesTheMeshWithTheGround)
   EXPECT_EQ(tank.problem.move_vertices(u), 1.0);
   for (unsigned int k = 0; k < u.size(); ++k)
     if (n_all[k] > 0)
-      EXPECT_NEAR(tria.get_vertices()[k][1], x0[k][1] + u[k][1], 1e-15);
+      {
+        EXPECT_NEAR(tria.get_vertices()[k][1], x0[k][1] + u[k][1], 1e-15);
+      }
   double smallest = 1e9;
   for (const auto &cell : tria.active_cell_iterators())
     smallest =
