@@ -157,7 +157,9 @@ namespace seepfail::coupling
 
   std::vector<dealii::Tensor<1, 2>>
   ground_displacement(const fem::RichardsProblem<2> &problem,
-                      const std::vector<MappedCell> &cells)
+                      const std::vector<MappedCell> &cells,
+                      const sph::Box                &region,
+                      const double                   taper)
   {
     const auto &tria = problem.get_dof_handler().get_triangulation();
     std::vector<const MappedCell *> of_cell(tria.n_active_cells(), nullptr);
@@ -196,9 +198,31 @@ namespace seepfail::coupling
                   fixed[face->vertex_index(v)] = true;
             }
       }
+    // The region's faces that cut the mesh.
+    const auto   bb  = dealii::GridTools::compute_bounding_box(tria);
+    const auto   lo  = bb.get_boundary_points().first;
+    const auto   hi  = bb.get_boundary_points().second;
+    const double tol = 1e-9 * (1 + std::abs(lo[0]) + std::abs(hi[0]));
+    const bool
+      cut_left = region.lower[0] > lo[0] + tol,
+      cut_right =
+        region.upper[0]<hi[0] - tol, cut_bottom = region.lower[1]> lo[1] + tol;
+    const auto &vertices = tria.get_vertices();
     for (unsigned int k = 0; k < u.size(); ++k)
-      u[k] =
-        fixed[k] || count[k] == 0 ? dealii::Tensor<1, 2>() : u[k] / count[k];
+      {
+        u[k] =
+          fixed[k] || count[k] == 0 ? dealii::Tensor<1, 2>() : u[k] / count[k];
+        if (!(taper > 0) || u[k].norm() == 0)
+          continue;
+        double d = std::numeric_limits<double>::infinity();
+        if (cut_left)
+          d = std::min(d, vertices[k][0] - region.lower[0]);
+        if (cut_right)
+          d = std::min(d, region.upper[0] - vertices[k][0]);
+        if (cut_bottom)
+          d = std::min(d, vertices[k][1] - region.lower[1]);
+        u[k] *= std::clamp(d / taper, 0.0, 1.0);
+      }
     return u;
   }
 

@@ -594,7 +594,7 @@ namespace seepfail::coupling
                                             R);
         if (staged.move_mesh)
           {
-            auto   step    = ground_displacement(problem, cells);
+            auto   step = ground_displacement(problem, cells, R, staged.buffer);
             double largest = 0;
             for (std::size_t k = 0; k < step.size(); ++k)
               {

@@ -535,6 +535,8 @@ TEST(StagedHolding, BubblesStartHandOffsAtTheHeldHeadAsTheFSFalls)
 // prism stays, no cell loses area beyond the move.  The FEM goes on on the
 // moved mesh: a step converges, and the ground's nodes take the tailwater's
 // head at their new height, psi = h_tail - z (the total-head condition).
+// Towards a face of the region that cuts the mesh the move tapers linearly
+// to zero.
 TEST(StagedHandOff, MovesTheMeshWithTheGround)
 {
   const auto  c = staged_case();
@@ -553,8 +555,20 @@ TEST(StagedHandOff, MovesTheMeshWithTheGround)
         cells.push_back(m);
       }
   ASSERT_GT(cells.size(), 2u);
-  const auto u = coupling::ground_displacement(tank.problem, cells);
+  // the region reaching the mesh's sides and floor: no cut face, no taper
+  const sph::Box whole{{-0.4, -0.3, 0}, {0.4, 0.2, 0}};
+  const auto u = coupling::ground_displacement(tank.problem, cells, whole, 0.1);
   ASSERT_EQ(u.size(), tria.n_vertices());
+  // a region cut at x = -0.02 m: the move tapers over 0.05 m towards it
+  const sph::Box cut{{-0.02, -0.3, 0}, {0.4, 0.2, 0}};
+  const auto     tapered =
+    coupling::ground_displacement(tank.problem, cells, cut, 0.05);
+  for (unsigned int k = 0; k < u.size(); ++k)
+    EXPECT_NEAR(tapered[k][1],
+                u[k][1] * std::clamp((tria.get_vertices()[k][0] + 0.02) / 0.05,
+                                     0.0,
+                                     1.0),
+                1e-15);
   // which vertices have all their cells in the prism / touch it
   std::vector<int>  n_all(tria.n_vertices(), 0), n_in(tria.n_vertices(), 0);
   std::vector<bool> on_boundary(tria.n_vertices(), false);

@@ -256,12 +256,19 @@ namespace seepfail::coupling
    *        rest, so the move fades to zero at the region's edge), zero on
    *        every boundary face whose outward normal is not upward (n_z <=
    *        0.5: the walls, the pile's slit, the floor), free on the ground
-   *        surface.  Indexed by vertex index, for
+   *        surface.  Inside the region @p region (the SPH's domain box)
+   *        the move tapers linearly to zero over @p taper [m] towards each
+   *        of its faces that cuts the mesh (not on the mesh's boundary):
+   *        there the SPH's ground settles against its pressure layers
+   *        (0.45 mm next to the loose case's upstream cut face), and the
+   *        mesh outside stays.  Indexed by vertex index, for
    *        fem::RichardsProblem::move_vertices.
    */
   std::vector<dealii::Tensor<1, 2>>
   ground_displacement(const fem::RichardsProblem<2> &problem,
-                      const std::vector<MappedCell> &cells);
+                      const std::vector<MappedCell> &cells,
+                      const sph::Box                &region,
+                      double                         taper);
 
   /** One mesh cell's soil state mapped back from the particles. */
   struct MappedCell
