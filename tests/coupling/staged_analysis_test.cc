@@ -90,6 +90,19 @@ namespace
       return p;
     }
   };
+  /** The region the criterion picks on @p tank at a prism FS of 0.93,
+   *  seeded from its FEM state into @p s. */
+  void
+  seed_region(SteadyTank                       &tank,
+              const coupling::Case             &c,
+              const coupling::StagedParameters &staged,
+              coupling::HandOffState           &s)
+  {
+    coupling::HandOffRegion r;
+    ASSERT_TRUE(
+      coupling::find_hand_off_region(tank.problem, tank.p, staged, 0.93, r));
+    s = coupling::seed_hand_off(tank.problem, tank.p, c.sph(), staged, r);
+  }
 } // namespace
 
 TEST(StagedHandOff, KozenyCarmanRatio)
@@ -139,11 +152,8 @@ TEST(StagedHandOff, SeedsTheRegionWithItsMassTheFemPorePressureAndHeads)
   auto       staged            = c.staged();
   staged.cut_faces             = "any";
   staged.initial_pore_pressure = "fem";
-  coupling::HandOffRegion r;
-  ASSERT_TRUE(
-    coupling::find_hand_off_region(tank.problem, tank.p, staged, 0.93, r));
-  const auto s =
-    coupling::seed_hand_off(tank.problem, tank.p, c.sph(), staged, r);
+  coupling::HandOffState s;
+  ASSERT_NO_FATAL_FAILURE(seed_region(tank, c, staged, s));
   // On the lattice of the region (x from the pile, z from the ground) the
   // soil fills it exactly; the pile's wall box (4 dp x D) is the slit the
   // mesh has without thickness, left out of the mesh side.
@@ -213,11 +223,8 @@ TEST(StagedHandOff, MapsPorosityDisplacementAndStressBackToTheMesh)
   SteadyTank tank(c, 0.13);
   auto       staged = c.staged();
   staged.cut_faces  = "any";
-  coupling::HandOffRegion r;
-  ASSERT_TRUE(
-    coupling::find_hand_off_region(tank.problem, tank.p, staged, 0.93, r));
-  const auto s =
-    coupling::seed_hand_off(tank.problem, tank.p, c.sph(), staged, r);
+  coupling::HandOffState s;
+  ASSERT_NO_FATAL_FAILURE(seed_region(tank, c, staged, s));
   int soil_phase = -1;
   for (std::size_t k = 0; k < s.phases.size(); ++k)
     if (s.phases[k].is_soil())
@@ -295,11 +302,8 @@ TEST(StagedHandOff,
   SteadyTank tank(c, 0.13);
   auto       staged            = c.staged();
   staged.initial_pore_pressure = "fem";
-  coupling::HandOffRegion r;
-  ASSERT_TRUE(
-    coupling::find_hand_off_region(tank.problem, tank.p, staged, 0.93, r));
-  const auto s =
-    coupling::seed_hand_off(tank.problem, tank.p, c.sph(), staged, r);
+  coupling::HandOffState s;
+  ASSERT_NO_FATAL_FAILURE(seed_region(tank, c, staged, s));
   sph::Solver<2> solver(s.prm, s.phases, s.particles);
   const auto u0 = coupling::update_cut_face_heads(tank.problem, s, solver, 0);
   EXPECT_GE(u0.segments, 5u);
