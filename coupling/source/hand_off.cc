@@ -199,15 +199,14 @@ namespace seepfail::coupling
             }
       }
     // The region's faces that cut the mesh.
-    const auto   bb  = dealii::GridTools::compute_bounding_box(tria);
-    const auto   lo  = bb.get_boundary_points().first;
-    const auto   hi  = bb.get_boundary_points().second;
-    const double tol = 1e-9 * (1 + std::abs(lo[0]) + std::abs(hi[0]));
-    const bool
-      cut_left = region.lower[0] > lo[0] + tol,
-      cut_right =
-        region.upper[0]<hi[0] - tol, cut_bottom = region.lower[1]> lo[1] + tol;
-    const auto &vertices = tria.get_vertices();
+    const auto   bb         = dealii::GridTools::compute_bounding_box(tria);
+    const auto   lo         = bb.get_boundary_points().first;
+    const auto   hi         = bb.get_boundary_points().second;
+    const double tol        = 1e-9 * (1 + std::abs(lo[0]) + std::abs(hi[0]));
+    const bool   cut_left   = region.lower[0] > lo[0] + tol;
+    const bool   cut_right  = region.upper[0] < hi[0] - tol;
+    const bool   cut_bottom = region.lower[1] > lo[1] + tol;
+    const auto  &vertices   = tria.get_vertices();
     for (unsigned int k = 0; k < u.size(); ++k)
       {
         u[k] =
