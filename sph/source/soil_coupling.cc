@@ -162,33 +162,37 @@ namespace seepfail::sph
         const std::uint32_t *list = nbr.data() + i * cap;
         const float         *W    = pair_w.data() + i * cap;
         double s_soil = 0, solid = 0, s_fluid = ps.m[i] / ps.rho[i] * w0;
-        for (std::uint32_t q = 0; q < nbr_count[i]; ++q)
+        // Own layer [0, layer_end), soil [layer_end, fluid_end), walls and
+        // pressure layers [fluid_end, count) (continuity_pass()).
+        const std::uint32_t layer_end = nbr_layer_end[i],
+                            fluid_end = nbr_fluid_end[i];
+        for (std::uint32_t q = 0; q < layer_end; ++q)
           {
             const std::uint32_t j = list[q];
-            if (W[q] == 0.0f)
-              continue; // beyond 2 h
+            s_fluid += ps.m[j] / ps.rho[j] * double(W[q]);
+          }
+        for (std::uint32_t q = layer_end; q < fluid_end; ++q)
+          {
+            const std::uint32_t j  = list[q];
+            const double        vw = ps.m[j] / ps.rho[j] * double(W[q]);
+            s_soil += vw;
+            solid += vw * (1.0 - ps.porosity[j]);
+          }
+        for (std::uint32_t q = fluid_end; q < nbr_count[i]; ++q)
+          {
+            const std::uint32_t j = list[q];
             // A pressure layer that feeds the soil (pore fraction below 1)
             // continues the soil beyond its face: without it a water
             // particle that has just entered through the face saw half a
             // kernel of soil, n = 0.58 instead of 0.4, and its true
             // density rho / n put it at -3 kPa (capillary_rise_test.cc).
-            if (ps.kind[j] == ParticleKind::pressure && ps.porosity[j] < 1.0)
+            if (W[q] != 0.0f && ps.kind[j] == ParticleKind::pressure &&
+                ps.porosity[j] < 1.0)
               {
                 const double vw = ps.m[j] / ps.rho[j] * double(W[q]);
                 s_soil += vw;
                 solid += vw * (1.0 - ps.porosity[j]);
-                continue;
               }
-            if (ps.kind[j] != ParticleKind::fluid)
-              continue;
-            const double vw = ps.m[j] / ps.rho[j] * double(W[q]);
-            if (soil_phase[ps.phase[j]])
-              {
-                s_soil += vw;
-                solid += vw * (1.0 - ps.porosity[j]);
-              }
-            else
-              s_fluid += vw;
           }
         double n_i = 1.0;
         if (s_soil > 0)
@@ -250,7 +254,30 @@ namespace seepfail::sph
           Eigen::Matrix<double, dim, dim>::Zero();
         double p_num = 0, p_den = 0;
         bool   wet = false;
-        for (std::uint32_t q = 0; q < nbr_count[i]; ++q)
+        // Own layer [0, layer_end), pore fluid [layer_end, fluid_end),
+        // walls and pressure layers [fluid_end, count) (continuity_pass()).
+        const std::uint32_t layer_end = nbr_layer_end[i],
+                            fluid_end = nbr_fluid_end[i];
+        for (std::uint32_t q = 0; q < layer_end; ++q)
+          {
+            // F = 0 beyond 2 h and for coincident particles.
+            if (F[q] == 0.0f)
+              continue;
+            const std::uint32_t j    = list[q];
+            const Vec<dim>      grad = double(F[q]) * (xi - ps.x[j]);
+            L += volume[j] * (ps.v[j] - vi) * grad.transpose();
+          }
+        for (std::uint32_t q = layer_end; q < fluid_end; ++q)
+          {
+            if (F[q] == 0.0f)
+              continue; // beyond 2 h, or coincident
+            const std::uint32_t j  = list[q];
+            const double        Vw = volume[j] * double(W[q]);
+            p_num += Vw * ps.p[j];
+            p_den += Vw;
+            wet = true;
+          }
+        for (std::uint32_t q = fluid_end; q < nbr_count[i]; ++q)
           {
             const std::uint32_t j   = list[q];
             const Vec<dim>      rij = xi - ps.x[j];
@@ -259,20 +286,8 @@ namespace seepfail::sph
             const Vec<dim> grad = double(F[q]) * rij;
             const double   Vj   = volume[j];
             const double   w    = W[q];
-            if (ps.kind[j] == ParticleKind::fluid)
-              {
-                if (soil_phase[ps.phase[j]])
-                  L += Vj * (ps.v[j] - vi) * grad.transpose();
-                else
-                  {
-                    p_num += Vj * ps.p[j] * w;
-                    p_den += Vj * w;
-                    wet = true;
-                  }
-                continue;
-              }
-            const Vec<dim> nB  = ps.normal[j];
-            Vec<dim>       viB = vi;
+            const Vec<dim> nB   = ps.normal[j];
+            Vec<dim>       viB  = vi;
             if (nB.squaredNorm() > 0)
               {
                 const double d_a = std::max(rij.dot(nB) - ps.depth[j], dmin);
@@ -427,7 +442,8 @@ namespace seepfail::sph
         // Only the wall continuation in soil_interactions() reads the
         // gradient: particles with no wall particle within 2 h skip it.
         bool by_wall = false;
-        for (std::uint32_t q = 0; q < nbr_count[i] && !by_wall; ++q)
+        for (std::uint32_t q = nbr_fluid_end[i]; q < nbr_count[i] && !by_wall;
+             ++q)
           by_wall = ps.kind[list[q]] == ParticleKind::wall && F[q] != 0.0f;
         if (!by_wall)
           continue;
@@ -437,12 +453,12 @@ namespace seepfail::sph
         std::array<Mat, dim> S;
         for (auto &Sk : S)
           Sk.setZero();
-        for (std::uint32_t q = 0; q < nbr_count[i]; ++q)
+        // The soil layer is [0, nbr_layer_end) of the list.
+        for (std::uint32_t q = 0; q < nbr_layer_end[i]; ++q)
           {
             const std::uint32_t j = list[q];
             // F = 0 beyond 2 h and for coincident particles.
-            if (ps.kind[j] != ParticleKind::fluid || !soil_phase[ps.phase[j]] ||
-                F[q] == 0.0f)
+            if (F[q] == 0.0f)
               continue;
             const Vec<dim> rij  = xi - ps.x[j];
             const Vec<dim> grad = double(F[q]) * volume[j] * rij;
@@ -512,7 +528,39 @@ namespace seepfail::sph
         Vec<dim>  acc  = Vec<dim>::Zero();
         Vec<dim>  gp   = Vec<dim>::Zero(); // sum V (p_j - p_i) grad W
         bool      wet  = false;
-        for (std::uint32_t q = 0; q < nbr_count[i]; ++q)
+        // Own layer [0, layer_end), pore fluid [layer_end, fluid_end),
+        // walls and pressure layers [fluid_end, count) (continuity_pass()).
+        const std::uint32_t layer_end = nbr_layer_end[i],
+                            fluid_end = nbr_fluid_end[i];
+        for (std::uint32_t q = 0; q < layer_end; ++q)
+          {
+            if (F[q] == 0.0f)
+              continue; // beyond 2 h, or coincident
+            const std::uint32_t j    = list[q];
+            const Vec<dim>      rij  = xi - ps.x[j];
+            const double        r2   = rij.squaredNorm();
+            const Vec<dim>      grad = double(F[q]) * rij;
+            const double        rhoj = ps.rho[j];
+            const Mat sj = ps.stress[j].template topLeftCorner<dim, dim>();
+            acc += ps.m[j] * (si_r + sj / (rhoj * rhoj)) * grad;
+            const double vdotr = (vi - ps.v[j]).dot(rij);
+            acc -= ps.m[j] *
+                   av.pi(vdotr,
+                         r2,
+                         h0,
+                         0.5 * (ci + soil_wave_speed[j]),
+                         0.5 * (rhoi + rhoj)) *
+                   grad;
+          }
+        for (std::uint32_t q = layer_end; q < fluid_end; ++q)
+          {
+            if (F[q] == 0.0f)
+              continue;
+            const std::uint32_t j = list[q];
+            gp += volume[j] * (ps.p[j] - pi) * (double(F[q]) * (xi - ps.x[j]));
+            wet = true;
+          }
+        for (std::uint32_t q = fluid_end; q < nbr_count[i]; ++q)
           {
             const std::uint32_t j = list[q];
             if (F[q] == 0.0f)
@@ -521,27 +569,6 @@ namespace seepfail::sph
             const double   r2   = rij.squaredNorm();
             const Vec<dim> grad = double(F[q]) * rij;
             const double   Vj   = volume[j];
-            if (ps.kind[j] == ParticleKind::fluid)
-              {
-                if (!soil_phase[ps.phase[j]])
-                  {
-                    gp += Vj * (ps.p[j] - pi) * grad;
-                    wet = true;
-                    continue;
-                  }
-                const double rhoj = ps.rho[j];
-                const Mat sj = ps.stress[j].template topLeftCorner<dim, dim>();
-                acc += ps.m[j] * (si_r + sj / (rhoj * rhoj)) * grad;
-                const double vdotr = (vi - ps.v[j]).dot(rij);
-                acc -= ps.m[j] *
-                       av.pi(vdotr,
-                             r2,
-                             h0,
-                             0.5 * (ci + soil_wave_speed[j]),
-                             0.5 * (rhoi + rhoj)) *
-                       grad;
-                continue;
-              }
             // A wall particle carries the soil's stress field continued
             // linearly to its position (the corrected gradient of
             // soil_stress_gradients()) and reflected, R = I - 2 n n^T, so
@@ -650,27 +677,29 @@ namespace seepfail::sph
                  ph_i.model == PhaseModel::tait_water ? ph_i.rho0 : water_rho0;
         double   s_fluid = soil_i ? 0.0 : volume[i] * w0;
         Vec<dim> v_sum = Vec<dim>::Zero(), a_sum = Vec<dim>::Zero();
-        for (std::uint32_t q = 0; q < nbr_count[i]; ++q)
+        // The list holds the own layer in [0, layer_end), the other layer
+        // in [layer_end, fluid_end) (continuity_pass()).
+        const std::uint32_t layer_end = nbr_layer_end[i],
+                            fluid_end = nbr_fluid_end[i];
+        if (!soil_i)
+          for (std::uint32_t q = 0; q < layer_end; ++q)
+            s_fluid += volume[list[q]] * double(W[q]);
+        for (std::uint32_t q = layer_end; q < fluid_end; ++q)
           {
-            const std::uint32_t j = list[q];
-            if (ps.kind[j] != ParticleKind::fluid || W[q] == 0.0f)
-              continue; // not fluid, or beyond 2 h
-            const bool soil_j = soil_phase[ps.phase[j]];
-            if (soil_j == soil_i)
-              {
-                if (!soil_i)
-                  s_fluid += volume[j] * double(W[q]);
-                continue;
-              }
-            const double w    = W[q];
-            const double vw   = volume[j] * w;
-            const auto  &ph_j = phase_table[ps.phase[j]];
-            if (soil_i && !(ph_j.soil_drag_factor > 0))
-              continue; // a pore fluid without drag (a free gas)
-            if (soil_i && ph_j.model == PhaseModel::tait_water)
-              rho_w0 = ph_j.rho0;
+            if (W[q] == 0.0f)
+              continue; // beyond 2 h
+            const std::uint32_t j  = list[q];
+            const double        w  = W[q];
+            const double        vw = volume[j] * w;
             if (soil_i)
-              f_sum += vw * ph_j.soil_drag_factor;
+              {
+                const auto &ph_j = phase_table[ps.phase[j]];
+                if (!(ph_j.soil_drag_factor > 0))
+                  continue; // a pore fluid without drag (a free gas)
+                if (ph_j.model == PhaseModel::tait_water)
+                  rho_w0 = ph_j.rho0;
+                f_sum += vw * ph_j.soil_drag_factor;
+              }
             s_other += vw;
             rho_other += ps.m[j] * w;
             v_sum += vw * ps.v[j];

@@ -76,6 +76,23 @@ namespace seepfail::sph
       return 0.0;
     }
 
+    /** @brief shape(S) and d(shape)/dS together (one branch), S < 2. */
+    static void
+    shape_and_derivative(const double s, double &w, double &dw)
+    {
+      if (s < 1.0)
+        {
+          w  = 2.0 / 3.0 - s * s + 0.5 * s * s * s;
+          dw = -2.0 * s + 1.5 * s * s;
+        }
+      else
+        {
+          const double t = 2.0 - s;
+          w              = t * t * t / 6.0;
+          dw             = -0.5 * t * t;
+        }
+    }
+
     /** @brief W(r, h) [m^-dim]. */
     static double
     value(const double r, const double h)

@@ -464,6 +464,57 @@ namespace seepfail::sph
       const double limit = prm.soil_wall_friction * -sn;
       return tau <= limit ? 1.0 : limit / tau;
     }
+    /** Files pair (j, W, F) of soil-run particle @p i (layer @p soil_i)
+     *  by group for continuity_pass(): its own layer (group 0) straight
+     *  into the list, the other layer (1) and the boundaries (2) into the
+     *  buffers; only the group if not @p store (the slots are full).
+     *  @returns the group */
+    int
+    file_pair(const std::uint32_t j,
+              const float         w,
+              const float         f,
+              const std::uint8_t  soil_i,
+              const bool          store,
+              std::uint32_t      *list,
+              const std::size_t   i,
+              std::uint32_t      &n_own,
+              std::uint32_t      *other_j,
+              float              *other_w,
+              float              *other_f,
+              std::uint32_t      &n_other,
+              std::uint32_t      *bound_j,
+              float              *bound_w,
+              float              *bound_f,
+              std::uint32_t      &n_bound)
+    {
+      const int group = ps.kind[j] != ParticleKind::fluid   ? 2
+                        : soil_phase[ps.phase[j]] == soil_i ? 0
+                                                            : 1;
+      if (!store)
+        return group;
+      if (group == 2)
+        {
+          bound_j[n_bound] = j;
+          bound_w[n_bound] = w;
+          bound_f[n_bound] = f;
+          ++n_bound;
+        }
+      else if (group == 0)
+        {
+          list[n_own]                 = j;
+          pair_w[i * nbr_cap + n_own] = w;
+          pair_f[i * nbr_cap + n_own] = f;
+          ++n_own;
+        }
+      else
+        {
+          other_j[n_other] = j;
+          other_w[n_other] = w;
+          other_f[n_other] = f;
+          ++n_other;
+        }
+      return group;
+    }
     [[noreturn]] void
     fail(const std::string &what, std::size_t particle) const;
 
@@ -475,6 +526,10 @@ namespace seepfail::sph
     std::vector<std::uint32_t>   nbr;       ///< pair list, nbr_cap per particle
     std::vector<std::uint32_t>   nbr_count; ///< pairs listed per particle
     std::uint32_t                nbr_cap = 0; ///< slots per particle
+    /** In a soil run each particle's list holds its own layer in [0,
+     *  nbr_layer_end), the other layer in [nbr_layer_end, nbr_fluid_end)
+     *  and walls and pressure layers in [nbr_fluid_end, nbr_count). */
+    std::vector<std::uint32_t> nbr_layer_end, nbr_fluid_end;
     /** Kernel W_ij = W(r_ij, h0) and F_ij = W'(r_ij, h0) / r_ij (so that
      *  grad_i W_ij = F_ij (x_i - x_j)) of each listed pair, slot for slot
      *  with nbr, h0 = h_factor dp; both 0 beyond 2 h0, F = 0 for
