@@ -165,7 +165,7 @@ namespace seepfail::sph
         return;
       }
     const std::size_t n = ps.size();
-#pragma omp          parallel for schedule(static) if (n > parallel_threshold)
+#pragma omp parallel for schedule(static) if (n > parallel_threshold)
     for (std::size_t i = 0; i < n; ++i)
       if (ps.kind[i] == ParticleKind::fluid)
         ps.v[i] += half_dt * ps.a[i];
@@ -175,7 +175,7 @@ namespace seepfail::sph
   void
   Solver<dim>::sort_particles()
   {
-             grid.sort(ps);
+    grid.sort(ps);
   }
 
   template <int dim>
@@ -185,7 +185,7 @@ namespace seepfail::sph
                                   std::vector<double> pressures,
                                   const double        density)
   {
-             if (k >= prm.pressure_boundaries.size())
+    if (k >= prm.pressure_boundaries.size())
       throw std::out_of_range(
         "SPH: pressure boundary " + std::to_string(k) + " does not exist (" +
         std::to_string(prm.pressure_boundaries.size()) + " boundaries)");
@@ -193,20 +193,20 @@ namespace seepfail::sph
         !std::is_sorted(times.begin(), times.end()) || !(density > 0))
       throw std::invalid_argument(
         "SPH: a pressure table needs as many pressures as times, at least "
-                 "one, times increasing, and a positive density");
+        "one, times increasing, and a positive density");
     auto &b     = prm.pressure_boundaries[k];
-             b.times     = std::move(times);
-             b.pressures = std::move(pressures);
-             b.density   = density;
+    b.times     = std::move(times);
+    b.pressures = std::move(pressures);
+    b.density   = density;
   }
 
   template <int dim>
   void
   Solver<dim>::update_pressure()
   {
-             const std::size_t n     = ps.size();
-             const double      pb    = prm.background_pressure;
-             const double      t_now = t;
+    const std::size_t n     = ps.size();
+    const double      pb    = prm.background_pressure;
+    const double      t_now = t;
 #pragma omp parallel for schedule(static) if (n > parallel_threshold)
     for (std::size_t i = 0; i < n; ++i)
       if (ps.kind[i] == ParticleKind::fluid &&
@@ -214,9 +214,9 @@ namespace seepfail::sph
         ps.p[i] = phase_table[ps.phase[i]].pressure(ps.rho[i], pb);
     if (has_soil)
       {
-                 // Pore fluid: the equation of state of the true density
+        // Pore fluid: the equation of state of the true density
         // rho / n; the soil's p (its pore pressure) is set by soil_stress().
-         #pragma omp parallel for schedule(static) if (n > parallel_threshold)
+#pragma omp parallel for schedule(static) if (n > parallel_threshold)
         for (std::size_t i = 0; i < n; ++i)
           if (ps.kind[i] == ParticleKind::fluid && !soil_phase[ps.phase[i]])
             ps.p[i] =
@@ -227,8 +227,8 @@ namespace seepfail::sph
     const double g = prm.gravity.norm();
     for (const auto &b : prm.pressure_boundaries)
       {
-                 const double p_ref = b.pressure_at(t_now);
-                 for (std::size_t i = 0; i < n; ++i)
+        const double p_ref = b.pressure_at(t_now);
+        for (std::size_t i = 0; i < n; ++i)
           if (ps.kind[i] == ParticleKind::pressure &&
               (ps.x[i].array() >= b.lower.array()).all() &&
               (ps.x[i].array() <= b.upper.array()).all())
@@ -241,70 +241,70 @@ namespace seepfail::sph
   void
   Solver<dim>::normalise_density()
   {
-             // Per-phase normalised summation, P3 eqs. 2.3.8-2.3.9.
+    // Per-phase normalised summation, P3 eqs. 2.3.8-2.3.9.
     using K             = CubicSplineKernel<dim>;
     const std::size_t n = ps.size();
     thread_scratch.resize(n);
     double *rho_new = thread_scratch.data();
-         #pragma omp parallel for schedule(static) if (n > parallel_threshold)
+#pragma omp parallel for schedule(static) if (n > parallel_threshold)
     for (std::size_t i = 0; i < n; ++i)
       {
-                 if (ps.kind[i] != ParticleKind::fluid)
+        if (ps.kind[i] != ParticleKind::fluid)
           {
-                     rho_new[i] = ps.rho[i];
-                     continue;
+            rho_new[i] = ps.rho[i];
+            continue;
           }
         typename CellGrid<dim>::Ranges ranges;
-                 grid.neighbour_ranges(grid.particle_cell(i), ranges);
-                 const auto     phase_i = ps.phase[i];
-                 const Vec<dim> xi      = ps.x[i];
-                 // Pore fluid: filter the true density rho/n (a Shepard sum of the
-                 // partial density would smear the jump of n at the soil surface
-                 // into a pressure jump through the equation of state).
-                 const bool pore = has_soil && !soil_phase[phase_i];
-                 // Pore water (n < 1) is not filtered: the filter moves density
-                 // without moving particles, and water held by the drag of a low
-                 // permeability cannot flow back to undo it, so each pass would
-                 // leave a lasting pressure change (near walls, where the Shepard
-                 // sum is one-sided).
-                 if (pore && ps.porosity[i] < 1.0)
+        grid.neighbour_ranges(grid.particle_cell(i), ranges);
+        const auto     phase_i = ps.phase[i];
+        const Vec<dim> xi      = ps.x[i];
+        // Pore fluid: filter the true density rho/n (a Shepard sum of the
+        // partial density would smear the jump of n at the soil surface
+        // into a pressure jump through the equation of state).
+        const bool pore = has_soil && !soil_phase[phase_i];
+        // Pore water (n < 1) is not filtered: the filter moves density
+        // without moving particles, and water held by the drag of a low
+        // permeability cannot flow back to undo it, so each pass would
+        // leave a lasting pressure change (near walls, where the Shepard
+        // sum is one-sided).
+        if (pore && ps.porosity[i] < 1.0)
           {
-                     rho_new[i] = ps.rho[i];
-                     continue;
+            rho_new[i] = ps.rho[i];
+            continue;
           }
         double num = 0, den = 0;
-                 if (pore)
+        if (pore)
           {
-                     for (std::size_t k = 0; k < ranges.size(); k += 2)
+            for (std::size_t k = 0; k < ranges.size(); k += 2)
               for (std::uint32_t j = ranges[k]; j < ranges[k + 1]; ++j)
                 {
-                           if (ps.kind[j] != ParticleKind::fluid ||
+                  if (ps.kind[j] != ParticleKind::fluid ||
                       ps.phase[j] != phase_i)
                     continue;
                   const double hij = 0.5 * (ps.h[i] + ps.h[j]);
-                           const double r2  = (xi - ps.x[j]).squaredNorm();
-                           if (r2 >= 4 * hij * hij)
+                  const double r2  = (xi - ps.x[j]).squaredNorm();
+                  if (r2 >= 4 * hij * hij)
                     continue;
                   const double vw =
-                             ps.m[j] / ps.rho[j] * K::value(std::sqrt(r2), hij);
-                           num += vw * ps.rho[j] / ps.porosity[j];
-                           den += vw;
+                    ps.m[j] / ps.rho[j] * K::value(std::sqrt(r2), hij);
+                  num += vw * ps.rho[j] / ps.porosity[j];
+                  den += vw;
                 }
             rho_new[i] = den > 0 ? ps.porosity[i] * num / den : ps.rho[i];
-                     continue;
+            continue;
           }
         for (std::size_t k = 0; k < ranges.size(); k += 2)
           for (std::uint32_t j = ranges[k]; j < ranges[k + 1]; ++j)
             {
-                       if (ps.kind[j] != ParticleKind::fluid || ps.phase[j] != phase_i)
+              if (ps.kind[j] != ParticleKind::fluid || ps.phase[j] != phase_i)
                 continue;
               const double hij = 0.5 * (ps.h[i] + ps.h[j]);
-                       const double r2  = (xi - ps.x[j]).squaredNorm();
-                       if (r2 >= 4 * hij * hij)
+              const double r2  = (xi - ps.x[j]).squaredNorm();
+              if (r2 >= 4 * hij * hij)
                 continue;
               const double w = K::value(std::sqrt(r2), hij);
-                       num += ps.m[j] * w;
-                       den += ps.m[j] / ps.rho[j] * w;
+              num += ps.m[j] * w;
+              den += ps.m[j] / ps.rho[j] * w;
             }
         rho_new[i] = den > 0 ? num / den : ps.rho[i];
       }
@@ -316,7 +316,7 @@ namespace seepfail::sph
   void
   Solver<dim>::continuity_pass(const double step_dt)
   {
-             // P3 eq. 2.3.6 in volume form, d rho_i/dt = rho_i sum_j V_j v_ij .
+    // P3 eq. 2.3.6 in volume form, d rho_i/dt = rho_i sum_j V_j v_ij .
     // grad_i W_ij, over all neighbours (other phases through their volume,
     // walls at rest), evaluated with the positions after the drift and the
     // half-step velocity that moved them: the density then stays in step
@@ -325,7 +325,7 @@ namespace seepfail::sph
     const std::size_t n           = ps.size();
     const double      h_const     = prm.h_factor * prm.dp;
     const double      inv_h_const = 1.0 / h_const;
-    const double      dw_const = K::alpha(inv_h_const) * inv_h_const;
+    const double      dw_const    = K::alpha(inv_h_const) * inv_h_const;
     // The pairs found here are kept (fixed slots per particle) for the force
     // loop of the same step: the positions do not change in between.  With
     // a variable h the list radius has 10 % of margin for the h update.
@@ -334,177 +334,178 @@ namespace seepfail::sph
     std::uint32_t overflow = 0;
   search:
     nbr.resize(n * std::size_t(nbr_cap));
+    const std::uint32_t cap = nbr_cap;
     if constexpr (with_soil)
       {
-                 pair_w.resize(nbr.size());
-                 pair_f.resize(nbr.size());
+        pair_w.resize(nbr.size());
+        pair_f.resize(nbr.size());
+        nbr_layer_end.resize(n);
+        nbr_fluid_end.resize(n);
+        pair_groups.resize(omp_get_max_threads());
+        for (auto &g : pair_groups)
+          g.resize(cap);
       }
-    const std::uint32_t           cap     = nbr_cap;
     [[maybe_unused]] const double w_const = K::alpha(inv_h_const);
-    if constexpr (with_soil)
+#pragma omp parallel for schedule(dynamic, 128) \
+  reduction(max                                 \
+            : overflow) if (n > parallel_threshold)
+    for (std::size_t i = 0; i < n; ++i)
       {
-                 nbr_layer_end.resize(n);
-                 nbr_fluid_end.resize(n);
-      }
-#pragma omp parallel reduction(max : overflow) if (n > parallel_threshold)
-    {
-               // A soil run orders each particle's pairs as its own layer, the other
-      // layer, then walls and pressure layers (nbr_layer_end,
-      // nbr_fluid_end): the soil passes loop over the groups they need
-      // without testing each pair's layer.  The other two groups wait here.
-      [[maybe_unused]] std::vector<std::uint32_t> other_j, bound_j;
-      [[maybe_unused]] std::vector<float> other_w, other_f, bound_w, bound_f;
-      if constexpr (with_soil)
-        {
-                   other_j.resize(cap);
-                   other_w.resize(cap);
-                   other_f.resize(cap);
-                   bound_j.resize(cap);
-                   bound_w.resize(cap);
-                   bound_f.resize(cap);
-        }
-#pragma omp for schedule(dynamic, 128)
-      for (std::size_t i = 0; i < n; ++i)
-        {
-                   if (ps.kind[i] != ParticleKind::fluid)
+        if (ps.kind[i] != ParticleKind::fluid)
+          {
+            ps.drho[i]   = 0;
+            nbr_count[i] = 0;
+            if constexpr (with_soil)
+              nbr_layer_end[i] = nbr_fluid_end[i] = 0;
+            continue;
+          }
+        std::uint32_t                 *list  = nbr.data() + i * cap;
+        std::uint32_t                  count = 0;
+        typename CellGrid<dim>::Ranges ranges;
+        grid.neighbour_ranges(grid.particle_cell(i), ranges);
+        const Vec<dim> xi  = ps.x[i];
+        const Vec<dim> vi  = ps.v[i];
+        const double   hi  = ps.h[i];
+        double         sum = 0;
+        // Superposed layers (P3 Fig. 2.5.1): soil and pore fluid each obey
+        // their own continuity; the list keeps the other layer's pairs for
+        // the interaction terms, ordered as the particle's own layer, the
+        // other layer, then walls and pressure layers (nbr_layer_end,
+        // nbr_fluid_end), so that the soil passes loop over the groups they
+        // need without testing each pair's layer.  The own layer goes
+        // straight into the list, the other two groups wait in the thread's
+        // buffers (pair_groups).
+        [[maybe_unused]] const std::uint8_t soil_i =
+          with_soil ? soil_phase[ps.phase[i]] : 0;
+        [[maybe_unused]] std::uint32_t  n_own = 0, n_other = 0, n_bound = 0;
+        [[maybe_unused]] std::uint32_t *other_j = nullptr, *bound_j = nullptr;
+        [[maybe_unused]] float         *other_w = nullptr, *other_f = nullptr,
+                               *bound_w = nullptr, *bound_f = nullptr;
+        if constexpr (with_soil)
+          {
+            auto &g = pair_groups[omp_get_thread_num()];
+            other_j = g.j[0].data();
+            other_w = g.w[0].data();
+            other_f = g.f[0].data();
+            bound_j = g.j[1].data();
+            bound_w = g.w[1].data();
+            bound_f = g.f[1].data();
+          }
+        // Files pair (j, W, F) by group (0: own layer, 1: other layer, 2:
+        // walls and pressure layers) and returns the group.
+        [[maybe_unused]] const auto file = [&](const std::uint32_t j,
+                                               const float         w,
+                                               const float         f,
+                                               const bool          store) {
+          const int group = ps.kind[j] != ParticleKind::fluid   ? 2
+                            : soil_phase[ps.phase[j]] == soil_i ? 0
+                                                                : 1;
+          if (!store)
+            return group;
+          if (group == 0)
             {
-                       ps.drho[i]   = 0;
-                       nbr_count[i] = 0;
-                       if constexpr (with_soil)
-                nbr_layer_end[i] = nbr_fluid_end[i] = 0;
-              continue;
+              list[n_own]             = j;
+              pair_w[i * cap + n_own] = w;
+              pair_f[i * cap + n_own] = f;
+              ++n_own;
             }
-          std::uint32_t                 *list  = nbr.data() + i * cap;
-                   std::uint32_t                  count = 0;
-                   [[maybe_unused]] std::uint32_t n_own = 0, n_other = 0, n_bound = 0;
-                   typename CellGrid<dim>::Ranges ranges;
-                   grid.neighbour_ranges(grid.particle_cell(i), ranges);
-                   const Vec<dim> xi  = ps.x[i];
-                   const Vec<dim> vi  = ps.v[i];
-                   const double   hi  = ps.h[i];
-                   double         sum = 0;
-                   // Superposed layers (P3 Fig. 2.5.1): soil and pore fluid each obey
-                   // their own continuity; the list keeps the other layer's pairs for
-                   // the interaction terms.
-                   [[maybe_unused]] const std::uint8_t soil_i =
-            with_soil ? soil_phase[ps.phase[i]] : 0;
-                   for (std::size_t k = 0; k < ranges.size(); k += 2)
-            for (std::uint32_t j = ranges[k]; j < ranges[k + 1]; ++j)
-              {
-                         const Vec<dim> rij = xi - ps.x[j];
-                         const double   r2  = rij.squaredNorm();
-                         double         hij = h_const;
-                         if constexpr (variable_h)
-                  hij = 0.5 * (hi + ps.h[j]);
-                if (r2 >= list_factor * hij * hij || j == i)
+          else if (group == 1)
+            {
+              other_j[n_other] = j;
+              other_w[n_other] = w;
+              other_f[n_other] = f;
+              ++n_other;
+            }
+          else
+            {
+              bound_j[n_bound] = j;
+              bound_w[n_bound] = w;
+              bound_f[n_bound] = f;
+              ++n_bound;
+            }
+          return group;
+        };
+        for (std::size_t k = 0; k < ranges.size(); k += 2)
+          for (std::uint32_t j = ranges[k]; j < ranges[k + 1]; ++j)
+            {
+              const Vec<dim> rij = xi - ps.x[j];
+              const double   r2  = rij.squaredNorm();
+              double         hij = h_const;
+              if constexpr (variable_h)
+                hij = 0.5 * (hi + ps.h[j]);
+              if (r2 >= list_factor * hij * hij || j == i)
+                continue;
+              const bool store = count < cap;
+              if constexpr (!with_soil)
+                if (store)
+                  list[count] = j;
+              ++count;
+              const bool inside = r2 < 4.0 * hij * hij;
+              if (!inside || r2 < 1e-24 * hij * hij)
+                {
+                  // Coincident pairs (the superposed layers start on one
+                  // lattice) keep W(0) for the Shepard sums, no gradient.
+                  if constexpr (with_soil)
+                    file(j,
+                         inside ? float(w_const *
+                                        K::shape(std::sqrt(r2) * inv_h_const))
+                                : 0.0f,
+                         0.0f,
+                         store);
                   continue;
-                const bool store = count < cap;
-                         ++count;
-                         if constexpr (!with_soil)
-                  if (store)
-                    list[count - 1] = j;
-                const bool inside = r2 < 4.0 * hij * hij;
-                         if (!inside || r2 < 1e-24 * hij * hij)
-                  {
-                             // Coincident pairs (the superposed layers start on one
-                    // lattice) keep W(0) for the Shepard sums, no gradient.
-                    if constexpr (with_soil)
-                      if (store)
-                        {
-                                   const float w =
-                            inside ? float(w_const * K::shape(std::sqrt(r2) *
-                                                              inv_h_const))
-                                            : 0.0f;
-                                   file_pair(j,
-                                    w,
-                                    0.0f,
-                                    soil_i,
-                                    true,
-                                    list,
-                                    i,
-                                    n_own,
-                                    other_j.data(),
-                                    other_w.data(),
-                                    other_f.data(),
-                                    n_other,
-                                    bound_j.data(),
-                                    bound_w.data(),
-                                    bound_f.data(),
-                                    n_bound);
-                        }
-                    continue;
-                  }
-                const double r = std::sqrt(r2);
-                         double       F;
-                         if constexpr (with_soil)
-                  {
-                             double w, dw;
-                             K::shape_and_derivative(r * inv_h_const, w, dw);
-                             F               = dw_const * dw / r;
-                             const int group = file_pair(j,
-                                                float(w_const * w),
-                                                float(F),
-                                                soil_i,
-                                                store,
-                                                list,
-                                                i,
-                                                n_own,
-                                                other_j.data(),
-                                                other_w.data(),
-                                                other_f.data(),
-                                                n_other,
-                                                bound_j.data(),
-                                                bound_w.data(),
-                                                bound_f.data(),
-                                                n_bound);
-                             if (group == 1)
-                      continue; // the other layer
-                  }
-                         else if constexpr (variable_h)
-                  F = K::derivative(r, hij) / r;
-                else
-                  F = dw_const * K::shape_derivative(r * inv_h_const) / r;
-                // Walls are at rest.  So is a pressure layer for the soil: it
-                         // moves with its fluid's inflow speed, but the soil sees it
-                         // as a wall (soil_coupling.cc) and as the ground continued
-                         // beyond the face (the pore fraction).  With the layer's
-                         // speed a soil particle next to a cut face of a staged
-                         // region saw a wall driven into it at the seepage speed: its
-                         // density rose 0.9 % in 0.5 s (loose sheet pile, 140 mm),
-                         // the pore water's porosity fell and the region's pore
-                         // pressure rose 2-7 mm of head above the FEM's.
-                         bool at_rest = ps.kind[j] == ParticleKind::wall;
-                         if constexpr (with_soil)
-                  at_rest = at_rest || (soil_i != 0 &&
-                                        ps.kind[j] == ParticleKind::pressure);
-                const Vec<dim> vij = at_rest ? vi : Vec<dim>(vi - ps.v[j]);
-                         sum += ps.m[j] / ps.rho[j] * F * vij.dot(rij);
-              }
-          if constexpr (with_soil)
-            if (count <= cap)
-              {
-                         // Own layer first (in place), then the other layer and the
-                // boundaries.
-                float *W  = pair_w.data() + i * cap;
-                float *Fp = pair_f.data() + i * cap;
-                std::copy_n(other_j.data(), n_other, list + n_own);
-                std::copy_n(other_w.data(), n_other, W + n_own);
-                std::copy_n(other_f.data(), n_other, Fp + n_own);
-                const std::uint32_t b = n_own + n_other;
-                std::copy_n(bound_j.data(), n_bound, list + b);
-                std::copy_n(bound_w.data(), n_bound, W + b);
-                std::copy_n(bound_f.data(), n_bound, Fp + b);
-                nbr_layer_end[i] = n_own;
-                nbr_fluid_end[i] = b;
-              }
-                   ps.drho[i]   = ps.rho[i] * sum;
-                   nbr_count[i] = count;
-                   overflow     = std::max(overflow, count);
-        }
-    }
+                }
+              const double r = std::sqrt(r2);
+              double       F;
+              if constexpr (with_soil)
+                {
+                  double w, dw;
+                  K::shape_and_derivative(r * inv_h_const, w, dw);
+                  F = dw_const * dw / r;
+                  if (file(j, float(w_const * w), float(F), store) == 1)
+                    continue; // the other layer
+                }
+              else if constexpr (variable_h)
+                F = K::derivative(r, hij) / r;
+              else
+                F = dw_const * K::shape_derivative(r * inv_h_const) / r;
+              // Walls are at rest.  So is a pressure layer for the soil: it
+              // moves with its fluid's inflow speed, but the soil sees it as
+              // a wall (soil_coupling.cc) and as the ground continued beyond
+              // the face (the pore fraction).  With the layer's speed a soil
+              // particle next to a cut face of a staged region saw a wall
+              // driven into it at the seepage speed: its density rose 0.9 %
+              // in 0.5 s (loose sheet pile, 140 mm), the pore water's
+              // porosity fell and the region's pore pressure rose 2-7 mm of
+              // head above the FEM's.
+              bool at_rest = ps.kind[j] == ParticleKind::wall;
+              if constexpr (with_soil)
+                at_rest = at_rest ||
+                          (soil_i != 0 && ps.kind[j] == ParticleKind::pressure);
+              const Vec<dim> vij = at_rest ? vi : Vec<dim>(vi - ps.v[j]);
+              sum += ps.m[j] / ps.rho[j] * F * vij.dot(rij);
+            }
+        if constexpr (with_soil)
+          if (count <= cap)
+            {
+              float              *W = pair_w.data() + i * cap;
+              float              *F = pair_f.data() + i * cap;
+              const std::uint32_t b = n_own + n_other;
+              std::copy_n(other_j, n_other, list + n_own);
+              std::copy_n(other_w, n_other, W + n_own);
+              std::copy_n(other_f, n_other, F + n_own);
+              std::copy_n(bound_j, n_bound, list + b);
+              std::copy_n(bound_w, n_bound, W + b);
+              std::copy_n(bound_f, n_bound, F + b);
+              nbr_layer_end[i] = n_own;
+              nbr_fluid_end[i] = b;
+            }
+        ps.drho[i]   = ps.rho[i] * sum;
+        nbr_count[i] = count;
+        overflow     = std::max(overflow, count);
+      }
     if (overflow > nbr_cap)
       {
-                 // Rare (strong compression): widen the slots and search again.
+        // Rare (strong compression): widen the slots and search again.
         nbr_cap  = overflow + overflow / 4 + 4;
         overflow = 0;
         goto search;

@@ -5,6 +5,7 @@
 #ifndef SEEPFAIL_SPH_SOLVER_H
 #define SEEPFAIL_SPH_SOLVER_H
 
+#include <algorithm>
 #include <array>
 #include <seepfail/sph/materials.h>
 #include <seepfail/sph/neighbour_search.h>
@@ -464,57 +465,6 @@ namespace seepfail::sph
       const double limit = prm.soil_wall_friction * -sn;
       return tau <= limit ? 1.0 : limit / tau;
     }
-    /** Files pair (j, W, F) of soil-run particle @p i (layer @p soil_i)
-     *  by group for continuity_pass(): its own layer (group 0) straight
-     *  into the list, the other layer (1) and the boundaries (2) into the
-     *  buffers; only the group if not @p store (the slots are full).
-     *  @returns the group */
-    int
-    file_pair(const std::uint32_t j,
-              const float         w,
-              const float         f,
-              const std::uint8_t  soil_i,
-              const bool          store,
-              std::uint32_t      *list,
-              const std::size_t   i,
-              std::uint32_t      &n_own,
-              std::uint32_t      *other_j,
-              float              *other_w,
-              float              *other_f,
-              std::uint32_t      &n_other,
-              std::uint32_t      *bound_j,
-              float              *bound_w,
-              float              *bound_f,
-              std::uint32_t      &n_bound)
-    {
-      const int group = ps.kind[j] != ParticleKind::fluid   ? 2
-                        : soil_phase[ps.phase[j]] == soil_i ? 0
-                                                            : 1;
-      if (!store)
-        return group;
-      if (group == 2)
-        {
-          bound_j[n_bound] = j;
-          bound_w[n_bound] = w;
-          bound_f[n_bound] = f;
-          ++n_bound;
-        }
-      else if (group == 0)
-        {
-          list[n_own]                 = j;
-          pair_w[i * nbr_cap + n_own] = w;
-          pair_f[i * nbr_cap + n_own] = f;
-          ++n_own;
-        }
-      else
-        {
-          other_j[n_other] = j;
-          other_w[n_other] = w;
-          other_f[n_other] = f;
-          ++n_other;
-        }
-      return group;
-    }
     [[noreturn]] void
     fail(const std::string &what, std::size_t particle) const;
 
@@ -530,6 +480,25 @@ namespace seepfail::sph
      *  nbr_layer_end), the other layer in [nbr_layer_end, nbr_fluid_end)
      *  and walls and pressure layers in [nbr_fluid_end, nbr_count). */
     std::vector<std::uint32_t> nbr_layer_end, nbr_fluid_end;
+    /** A thread's buffers for the pairs of one particle with the other
+     *  layer ([0]) and with walls and pressure layers ([1]) while
+     *  continuity_pass() lists its own layer's. */
+    struct PairGroups
+    {
+      std::array<std::vector<std::uint32_t>, 2> j;
+      std::array<std::vector<float>, 2>         w, f;
+      void
+      resize(const std::uint32_t cap)
+      {
+        for (int g = 0; g < 2; ++g)
+          {
+            j[g].resize(cap);
+            w[g].resize(cap);
+            f[g].resize(cap);
+          }
+      }
+    };
+    std::vector<PairGroups> pair_groups; ///< one per thread
     /** Kernel W_ij = W(r_ij, h0) and F_ij = W'(r_ij, h0) / r_ij (so that
      *  grad_i W_ij = F_ij (x_i - x_j)) of each listed pair, slot for slot
      *  with nbr, h0 = h_factor dp; both 0 beyond 2 h0, F = 0 for
