@@ -521,8 +521,8 @@ main(int argc, char **argv)
   bench
     ->add_option("--transient",
                  fem_options.transient_method,
-                 "fem box3d: nonlinear iteration per step, 'picard' "
-                 "(default) or 'newton'")
+                 "fem box3d: nonlinear iteration per step, 'newton' "
+                 "(default) or 'picard' (the case files' default)")
     ->check(CLI::IsMember({"picard", "newton"}));
   bench->add_option("--max-update",
                     fem_options.max_update,

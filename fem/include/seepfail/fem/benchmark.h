@@ -31,8 +31,10 @@ namespace seepfail::fem
      *  solution (Adaptive refinement with Refine fraction = 1). */
     bool         nested = false;
     unsigned int cells  = 105000; ///< box3d: about this many cells
-    /** box3d: the nonlinear iteration of each step, "picard" or "newton" */
-    std::string transient_method = "picard";
+    /** box3d: the nonlinear iteration of each step, "picard" or "newton"
+     *  (the faster here: 147 against 871 iterations, 74-99 s against 426 s
+     *  at 105 456 cells) */
+    std::string transient_method = "newton";
     /** box3d: largest change of psi per iteration [m] (Maximum update;
      *  negative: the case's 0.5 m, 0: none) */
     double max_update = -1;
