@@ -140,11 +140,12 @@ namespace seepfail::sph
               const std::uint32_t *list  = nbr.data() + i * cap;
               const float         *W     = pair_w.data() + i * cap;
               double               theta = 0;
-              for (std::uint32_t q = 0; q < nbr_count[i]; ++q)
+              // The pore fluids are [nbr_layer_end, nbr_fluid_end).
+              for (std::uint32_t q = nbr_layer_end[i]; q < nbr_fluid_end[i];
+                   ++q)
                 {
                   const std::uint32_t j = list[q];
-                  if (ps.kind[j] == ParticleKind::fluid &&
-                      phase_table[ps.phase[j]].model == PhaseModel::tait_water)
+                  if (phase_table[ps.phase[j]].model == PhaseModel::tait_water)
                     theta +=
                       ps.m[j] * double(W[q]) / phase_table[ps.phase[j]].rho0;
                 }
@@ -162,8 +163,7 @@ namespace seepfail::sph
         const std::uint32_t *list = nbr.data() + i * cap;
         const float         *W    = pair_w.data() + i * cap;
         double s_soil = 0, solid = 0, s_fluid = ps.m[i] / ps.rho[i] * w0;
-        // Own layer [0, layer_end), soil [layer_end, fluid_end), walls and
-        // pressure layers [fluid_end, count) (continuity_pass()).
+        // Own layer, other layer, boundaries (Solver::nbr_layer_end).
         const std::uint32_t layer_end = nbr_layer_end[i],
                             fluid_end = nbr_fluid_end[i];
         for (std::uint32_t q = 0; q < layer_end; ++q)
@@ -254,8 +254,7 @@ namespace seepfail::sph
           Eigen::Matrix<double, dim, dim>::Zero();
         double p_num = 0, p_den = 0;
         bool   wet = false;
-        // Own layer [0, layer_end), pore fluid [layer_end, fluid_end),
-        // walls and pressure layers [fluid_end, count) (continuity_pass()).
+        // Own layer, other layer, boundaries (Solver::nbr_layer_end).
         const std::uint32_t layer_end = nbr_layer_end[i],
                             fluid_end = nbr_fluid_end[i];
         for (std::uint32_t q = 0; q < layer_end; ++q)
@@ -528,8 +527,7 @@ namespace seepfail::sph
         Vec<dim>  acc  = Vec<dim>::Zero();
         Vec<dim>  gp   = Vec<dim>::Zero(); // sum V (p_j - p_i) grad W
         bool      wet  = false;
-        // Own layer [0, layer_end), pore fluid [layer_end, fluid_end),
-        // walls and pressure layers [fluid_end, count) (continuity_pass()).
+        // Own layer, other layer, boundaries (Solver::nbr_layer_end).
         const std::uint32_t layer_end = nbr_layer_end[i],
                             fluid_end = nbr_fluid_end[i];
         for (std::uint32_t q = 0; q < layer_end; ++q)
@@ -677,8 +675,7 @@ namespace seepfail::sph
                  ph_i.model == PhaseModel::tait_water ? ph_i.rho0 : water_rho0;
         double   s_fluid = soil_i ? 0.0 : volume[i] * w0;
         Vec<dim> v_sum = Vec<dim>::Zero(), a_sum = Vec<dim>::Zero();
-        // The list holds the own layer in [0, layer_end), the other layer
-        // in [layer_end, fluid_end) (continuity_pass()).
+        // Own layer, other layer, boundaries (Solver::nbr_layer_end).
         const std::uint32_t layer_end = nbr_layer_end[i],
                             fluid_end = nbr_fluid_end[i];
         if (!soil_i)
