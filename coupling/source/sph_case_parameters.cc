@@ -425,6 +425,15 @@ namespace seepfail::coupling
                       "saw-tooth of the pore water; a linear pressure field, "
                       "hydrostatic or steady seepage, passes unchanged), 0 = "
                       "never [-].");
+    prm.declare_entry("Pore water density diffusion",
+                      "0",
+                      Double(0.0, 1.0),
+                      "delta of the delta-SPH diffusion of the pore water's "
+                      "true density rho/n in the continuity equation, with "
+                      "renormalised gradients (Antuono et al. 2010): damps "
+                      "the row-to-row pressure saw-tooth and leaves linear "
+                      "fields (hydrostatic, steady seepage) unchanged; 0.1 "
+                      "is the usual value, 0 = off [-].");
     prm.declare_entry("Rough soil walls",
                       "false",
                       Bool(),
@@ -761,6 +770,8 @@ namespace seepfail::coupling
       static_cast<unsigned>(prm.get_integer("Soil stress filter interval"));
     n.pore_water_filter_interval =
       static_cast<unsigned>(prm.get_integer("Pore water filter interval"));
+    n.pore_water_density_diffusion =
+      prm.get_double("Pore water density diffusion");
     n.rough_soil_walls   = prm.get_bool("Rough soil walls");
     n.soil_wall_friction = prm.get_double("Soil wall friction coefficient");
     prm.leave_subsection();

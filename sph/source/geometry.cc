@@ -526,6 +526,7 @@ namespace seepfail::sph
     p.soil_artificial_viscosity.alpha = n.soil_av_alpha;
     p.stress_filter_interval          = n.soil_stress_filter_interval;
     p.pore_water_filter_interval      = n.pore_water_filter_interval;
+    p.pore_water_density_diffusion    = n.pore_water_density_diffusion;
     p.rough_soil_walls                = n.rough_soil_walls;
     p.soil_wall_friction              = n.soil_wall_friction;
     for (const auto &b : c.pressure_boundaries)

@@ -419,6 +419,106 @@ namespace seepfail::sph
 
   template <int dim>
   void
+  Solver<dim>::diffuse_pore_water(const double step_dt)
+  {
+    // delta-SPH term of the continuity equation (Molteni & Colagrossi 2009;
+    // Antuono et al. 2010, eq. 10) for the pore water's true density t =
+    // rho / n, over the water particles of the same phase in the kernel:
+    //   dt_i/dt += 2 delta h c0 sum_j V_j psi_ij (x_j - x_i).grad_i W_ij
+    //                                          / |x_j - x_i|^2,
+    //   psi_ij = (t_j - t_i) - (G_i + G_j).(x_j - x_i) / 2,
+    // G the renormalised gradient of t (Randles & Libersky 1996):
+    //   G_i = M_i^-1 sum_j V_j (t_j - t_i) grad_i W_ij,
+    //   M_i = sum_j V_j (x_j - x_i) (x) grad_i W_ij,
+    // so that psi vanishes for a linear t also in a kernel truncated by a
+    // wall or the free surface: the hydrostatic pore water and a steady
+    // one-dimensional seepage stay as they are, and on a smooth field the
+    // term is of order h^2 (a fourth-order dissipation).  A row-to-row
+    // saw-tooth of t, which the symmetric pressure gradient does not see
+    // (its G is zero), decays at a rate of order delta c0 / h.  With grad_i
+    // W_ij = F_ij r_ij, r_ij = x_i - x_j (pair_f of the continuity pass):
+    // (x_j - x_i).grad_i W_ij / |r_ij|^2 = -F_ij.  Applied to rho = n t
+    // with the step's porosity; masses do not change.
+    using Mat               = Eigen::Matrix<double, dim, dim>;
+    const std::size_t n     = ps.size();
+    const double      h0    = prm.h_factor * prm.dp;
+    const std::size_t cap   = nbr_cap;
+    const double      delta = prm.pore_water_density_diffusion;
+    // Gradients for all water particles (the free water beside the ground
+    // is data for the pore water's psi); only the pore water (n < 1) is
+    // diffused.
+    const auto water = [&](const std::size_t i) {
+      return ps.kind[i] == ParticleKind::fluid && !soil_phase[ps.phase[i]] &&
+             phase_table[ps.phase[i]].model == PhaseModel::tait_water;
+    };
+    pore_gradient.resize(n);
+    thread_scratch.resize(n);
+    double *t_of = thread_scratch.data();
+#pragma omp parallel for schedule(static) if (n > parallel_threshold)
+    for (std::size_t i = 0; i < n; ++i)
+      t_of[i] = ps.kind[i] == ParticleKind::fluid && !soil_phase[ps.phase[i]]
+                  ? ps.rho[i] / ps.porosity[i]
+                  : 0.0;
+#pragma omp parallel for schedule(static) if (n > parallel_threshold)
+    for (std::size_t i = 0; i < n; ++i)
+      {
+        pore_gradient[i].setZero();
+        if (!water(i))
+          continue;
+        const std::uint32_t *list = nbr.data() + i * cap;
+        const float         *F    = pair_f.data() + i * cap;
+        const Vec<dim>       xi   = ps.x[i];
+        const double         ti   = t_of[i];
+        Mat                  M    = Mat::Zero();
+        Vec<dim>             S    = Vec<dim>::Zero();
+        // The own (fluid) layer is [0, nbr_layer_end) of the list.
+        for (std::uint32_t q = 0; q < nbr_layer_end[i]; ++q)
+          {
+            const std::uint32_t j = list[q];
+            if (F[q] == 0.0f || ps.phase[j] != ps.phase[i])
+              continue;
+            const Vec<dim> rij  = xi - ps.x[j];
+            const Vec<dim> grad = double(F[q]) * ps.m[j] / ps.rho[j] * rij;
+            M -= grad * rij.transpose();
+            S += (t_of[j] - ti) * grad;
+          }
+        // S = M g for a linear field t = g.x (M symmetric); a near
+        // singular M (a corner with few neighbours) gives no gradient.
+        if (std::abs(M.determinant()) > 0.25)
+          pore_gradient[i] = M.inverse() * S;
+      }
+    std::vector<double> &rho_new = diffusion_scratch;
+    rho_new.resize(n);
+#pragma omp parallel for schedule(static) if (n > parallel_threshold)
+    for (std::size_t i = 0; i < n; ++i)
+      {
+        rho_new[i] = ps.rho[i];
+        if (!water(i) || !(ps.porosity[i] < 1.0))
+          continue;
+        const std::uint32_t *list = nbr.data() + i * cap;
+        const float         *F    = pair_f.data() + i * cap;
+        const Vec<dim>       xi   = ps.x[i];
+        const double         ti   = t_of[i];
+        const Vec<dim>       Gi   = pore_gradient[i];
+        double               sum  = 0;
+        for (std::uint32_t q = 0; q < nbr_layer_end[i]; ++q)
+          {
+            const std::uint32_t j = list[q];
+            if (F[q] == 0.0f || ps.phase[j] != ps.phase[i])
+              continue;
+            const Vec<dim> xji = ps.x[j] - xi;
+            const double   psi =
+              (t_of[j] - ti) - 0.5 * (Gi + pore_gradient[j]).dot(xji);
+            sum -= ps.m[j] / ps.rho[j] * psi * double(F[q]);
+          }
+        const double dtdt = 2.0 * delta * h0 * sound_speed[ps.phase[i]] * sum;
+        rho_new[i]        = ps.porosity[i] * (ti + step_dt * dtdt);
+      }
+    ps.rho.swap(rho_new);
+  }
+
+  template <int dim>
+  void
   Solver<dim>::soil_stress_gradients()
   {
     // grad sigma_i = G_i^-1 sum_j V_j (sigma_j - sigma_i) (x) grad_i W_ij,
@@ -741,13 +841,14 @@ namespace seepfail::sph
     ps.v.swap(kick_scratch);
   }
 
-#define SEEPFAIL_SOIL_INSTANTIATE(D)                \
-  template void Solver<D>::soil_porosity(bool);     \
-  template void Solver<D>::soil_stress(double);     \
-  template void Solver<D>::soil_interactions();     \
-  template void Solver<D>::smooth_soil_stress();    \
-  template void Solver<D>::smooth_pore_water();     \
-  template void Solver<D>::soil_stress_gradients(); \
+#define SEEPFAIL_SOIL_INSTANTIATE(D)                   \
+  template void Solver<D>::soil_porosity(bool);        \
+  template void Solver<D>::soil_stress(double);        \
+  template void Solver<D>::soil_interactions();        \
+  template void Solver<D>::smooth_soil_stress();       \
+  template void Solver<D>::smooth_pore_water();        \
+  template void Solver<D>::diffuse_pore_water(double); \
+  template void Solver<D>::soil_stress_gradients();    \
   template void Solver<D>::kick_with_drag(double);
   SEEPFAIL_SOIL_INSTANTIATE(2)
   SEEPFAIL_SOIL_INSTANTIATE(3)

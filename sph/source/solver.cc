@@ -967,6 +967,8 @@ namespace seepfail::sph
     if (has_soil && prm.pore_water_filter_interval > 0 &&
         steps % prm.pore_water_filter_interval == 0)
       smooth_pore_water();
+    if (has_soil && prm.pore_water_density_diffusion > 0)
+      diffuse_pore_water(step_dt);
     update_pressure();
     wall_pressure();
     if (has_soil)

@@ -1,11 +1,11 @@
 // Terzaghi 1D consolidation check of the seed (P3 3.3.1).
 //
-// Set-up (2D, dp = 5 mm): a saturated soil column H = 0.1 m high and 0.05 m
-// wide on the impermeable floor of a tank (no-slip walls for the water, the
-// soil's walls are friction-free mirrors).  The water table is the top of
+// Set-up (2D, dp = 2 mm or 5 mm): a saturated soil column H = 0.1 m high and
+// 0.05 m wide on the impermeable floor of a tank (no-slip walls for the water,
+// the soil's walls are friction-free mirrors).  The water table is the top of
 // the column, a free surface (p = 0): the column drains at its top and not
 // at its floor, drainage path H.  The load is a dry surcharge on top of the
-// column, a second soil phase of two rows (d = 10 mm) of very heavy grains
+// column, a second soil phase d = 10 mm thick of very heavy grains
 // (G_s = 20): q = (1 - n) rho_g g d = 1177 Pa.  (A submerged surcharge under
 // free water was tried first: the pore water at the interface between a
 // permeable soil and the free water above it went unstable within 0.01 to
@@ -39,7 +39,13 @@
 // m/s; k = 3e-5 m/s, so that T_v = 0.5 is 0.2 s; tan phi = 1.5 so that the
 // top rows, at small effective stress, stay elastic; the soil artificial
 // viscosity alpha = 2 (0.1 by default) against the row-alternating mode
-// below.
+// below; for the pore water's own saw-tooth the delta-SPH diffusion of its
+// true density (delta = 0.1, solver.h) where the test says so.
+// Another set-up had been tried, water two rows above the column's top in a
+// surcharge of k = 1e-3 or 1e-2 m/s (a drainage blanket): at dp = 5 mm and
+// T_v = 0.1 the errors were 15 % and 21 % of u0, the column's top rows
+// drained as if part of the blanket (the interface's permeability smeared
+// over a kernel).
 //
 // Measured: the excess pore pressure u = p - rho_w g (H - y) at the pore
 // water particles, averaged per particle row, against the closed form at
@@ -82,8 +88,12 @@ namespace
 
   struct ConsolidationResult
   {
-    std::vector<double> max_error;       ///< max |u/u0 - closed form|, per T_v
-    std::vector<double> mean_error;      ///< mean of the same over the rows
+    std::vector<double> max_error;  ///< max |u/u0 - closed form|, per T_v
+    std::vector<double> mean_error; ///< mean of the same over the rows
+    /** max over the inner rows of |u_j - (u_{j-1} + u_{j+1}) / 2| / u0, per
+     *  T_v: the row-to-row saw-tooth (the closed form's own at dp = 5 mm:
+     *  0.31 % at T_v = 0.1, 0.11 % at 0.5). */
+    std::vector<double> saw_tooth;
     double              c_v         = 0; ///< [m^2/s]
     double              u0          = 0; ///< [Pa]
     double              dt          = 0; ///< last step [s]
@@ -94,10 +104,12 @@ namespace
   };
 
   ConsolidationResult
-  run_consolidation(const std::vector<double> &Tv_list)
+  run_consolidation(const std::vector<double> &Tv_list,
+                    const double               dp    = 0.005,
+                    const double               delta = 0.0)
   {
-    const double    L = 0.05, H = 0.1, dp = 0.005;
-    const double    d_sur = 2 * dp, Hw = H; // water table at the top
+    const double    L = 0.05, H = 0.1;
+    const double    d_sur = 0.01, Hw = H; // water table at the top
     const double    c0 = 80.0, k = 3e-5, E_oed = 16e6, nu = 0.3;
     CaseDescription c;
     c.dp              = dp;
@@ -127,6 +139,7 @@ namespace
     c.numerics.hydrostatic_initialisation = false;
     auto prm                              = solver_parameters<2>(c);
     prm.soil_artificial_viscosity.alpha   = 2.0;
+    prm.pore_water_density_diffusion      = delta;
 
     const double gamma_c = (1 - n0) * (clay.rho0 - rho_w) * g;
     const double gamma_s = (1 - surcharge.porosity) * surcharge.rho0 * g; // dry
@@ -174,7 +187,8 @@ namespace
               row.first += p.p[a] - rho_w * g * (Hw - p.x[a][1]);
               ++row.second;
             }
-        double worst = 0, mean = 0;
+        double              worst = 0, mean = 0;
+        std::vector<double> profile;
         std::cout << "T_v = " << Tv << " (t = " << solver.time() << " s):";
         for (const auto &[j, row] : rows)
           {
@@ -183,11 +197,18 @@ namespace
             const double ex = terzaghi(z, H, Tv);
             worst           = std::max(worst, std::abs(u - ex));
             mean += std::abs(u - ex) / rows.size();
+            profile.push_back(u);
             std::cout << " [z " << z << ": " << u << " vs " << ex << "]";
           }
         std::cout << "\n";
+        double saw = 0;
+        for (std::size_t j = 1; j + 1 < profile.size(); ++j)
+          saw = std::max(saw,
+                         std::abs(profile[j] -
+                                  0.5 * (profile[j - 1] + profile[j + 1])));
         r.max_error.push_back(worst);
         r.mean_error.push_back(mean);
+        r.saw_tooth.push_back(saw);
       }
     r.wall_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0)
@@ -195,12 +216,14 @@ namespace
     r.dt          = solver.time_step();
     r.dt_acoustic = acoustic_limit(solver);
     r.steps       = solver.n_steps();
-    std::cout << "Terzaghi consolidation: u0 = " << u0 << " Pa, c_v = " << r.c_v
+    std::cout << "Terzaghi consolidation (dp " << dp << " m, delta " << delta
+              << "): u0 = " << u0 << " Pa, c_v = " << r.c_v
               << " m^2/s (without storage " << k * E_oed / (rho_w * g) << "), ";
     for (std::size_t i = 0; i < Tv_list.size(); ++i)
       std::cout << "T_v " << Tv_list[i] << ": max error "
                 << 100 * r.max_error[i] << " % of u0, mean "
-                << 100 * r.mean_error[i] << " %; ";
+                << 100 * r.mean_error[i] << " %, saw-tooth "
+                << 100 * r.saw_tooth[i] << " %; ";
     std::cout << "dt " << r.dt << " s (acoustic " << r.dt_acoustic << " s), "
               << r.steps << " steps, " << r.wall_s << " s wall\n";
     return r;
@@ -209,33 +232,53 @@ namespace
 
 
 // The target of the seed (P3 3.3.1): max |u / u0 - closed form| < 2 % of u0
-// at T_v = 0.1 and 0.5.  NOT MET, hence disabled.  Measured (Release, one
-// core, 12613 steps to T_v = 0.5, 7.8 s): T_v = 0.1 max 4.1 %, mean 2.2 %
-// of u0; T_v = 0.5 max 10.3 %, mean 7.4 %.  With the walls carrying the
-// soil's stress continued linearly to them (soil_coupling.cc): T_v = 0.1
-// max 4.5 %, mean 2.3 %; T_v = 0.5 max 7.5 %, mean 5.4 %.  At T_v = 0.1
-// the profile is right to a few per cent (the deep rows +4 % high, the top rows
-// a few per cent low); by T_v = 0.5 a row-alternating pore-pressure saw-tooth
-// (the zero-energy mode of the soil layer seen through the porosity of
-// the pore water, cf. soil_column_test.cc) of +-0.1 u0 near the drained top
-// and a slower dissipation in the deep rows (+0.1 u0) remain.  Other
-// settings measured (T_v = 0.1 / 0.5 max errors): E_oed = 4 MPa, c0 = 80
-// m/s, k = 3.8e-5 m/s, alpha 0.1, free slip: 12.6 % / 31 % (8.5 % / 29 %
-// started from the series at T_v = 0.01); alpha 1, no slip: 8.8 % / 22 %;
-// E_oed = 16 MPa, alpha 1: 4.4 % / 15 %; E_oed = 64 MPa (storage-dominated,
-// n E_oed / K_w = 4): 20 % / 58 %; E_oed = 0.4 MPa, c0 = 40 m/s, k = 1.8e-4
-// m/s: 8.4 % / 46 %; the soil stress filter every 20 steps: 48 % / 133 %
-// (Shepard), 33 % / 84 % (linear MLS); the pore-water filter
-// (SolverParameters::pore_water_filter_interval, linear MLS of rho/n)
+// at T_v = 0.1 and 0.5, here at dp = 2 mm (50 rows) with the pore water's
+// delta-SPH density diffusion (delta = 0.1, SolverParameters::
+// pore_water_density_diffusion).  Measured (Release, one core, 31 531 steps
+// to T_v = 0.5, 80 s): T_v = 0.1 max 1.87 %, mean 0.98 % of u0; T_v = 0.5
+// max 0.94 %, mean 0.52 % (between them, not part of the target: T_v = 0.2
+// max 2.6 %, 0.3 max 2.5 %).  The same at dp = 5 mm: 3.8 % / 4.7 % (T_v
+// 0.2: 5.2 %); at 2.5 mm: 2.09 % / 1.07 % (T_v = 0.2: 3.4 %; a fit of T_v
+// to the profile gives 0.956 T_v there, the consolidation 4 % slow).  Without
+// the diffusion, dp = 5 mm gave 4.5 % / 7.5 % and dp = 2.5 mm 6.6 % / 24 %: a
+// row-to-row saw-tooth of the pore pressure (the zero-energy mode of the
+// symmetric pressure gradient, which the drag cannot dissipate) grew from the
+// drained top and spoilt the finer column more.  Settings measured earlier
+// without the diffusion (T_v = 0.1 / 0.5 max errors, dp = 5 mm): E_oed = 4 MPa,
+// c0 = 80 m/s, k = 3.8e-5 m/s, alpha 0.1, free slip: 12.6 % / 31 %; alpha 1, no
+// slip: 8.8 % / 22 %; E_oed = 16 MPa, alpha 1: 4.4 % / 15 %; E_oed = 64 MPa
+// (storage-dominated, n E_oed / K_w = 4): 20 % / 58 %; E_oed = 0.4 MPa, c0
+// = 40 m/s, k = 1.8e-4 m/s: 8.4 % / 46 %; the soil stress filter every 20
+// steps: 48 % / 133 % (Shepard), 33 % / 84 % (linear MLS); the pore-water
+// filter (SolverParameters::pore_water_filter_interval, linear MLS of rho/n)
 // every 20 steps: 8.9 % / 6.0 %, every 5 steps: 23 % / 22 % (the fit
-// flattens the curved profile near the drained top, a numerical
-// dissipation on top of the consolidation's).
-TEST(Consolidation, DISABLED_TerzaghiExcessPorePressureWithinTwoPercentOfLoad)
+// flattens the curved profile near the drained top).  With the diffusion the
+// soil's artificial viscosity alpha = 2 is still needed (alpha = 0.1: 21 % /
+// 55 %, the soil's own saw-tooth).
+TEST(Consolidation, TerzaghiExcessPorePressureWithinTwoPercentOfLoad)
 {
-  const auto r = run_consolidation({0.1, 0.5});
-  EXPECT_LT(r.max_error[0], 0.02);
-  EXPECT_LT(r.max_error[1], 0.02);
-  EXPECT_LT(r.max_dt_gap, 1e-12);
+  const auto fine = run_consolidation({0.1, 0.2, 0.3, 0.5}, 0.002, 0.1);
+  EXPECT_LT(fine.max_error[0], 0.02);
+  EXPECT_LT(fine.max_error[3], 0.02);
+  EXPECT_LT(fine.max_dt_gap, 1e-12);
+  // Converging with dp: the same column at dp = 5 mm is further off.
+  const auto coarse = run_consolidation({0.1, 0.2, 0.3, 0.5}, 0.005, 0.1);
+  for (std::size_t k = 0; k < 4; ++k)
+    EXPECT_LT(fine.max_error[k], coarse.max_error[k]) << "T_v index " << k;
+}
+
+// The diffusion's purpose (dp = 5 mm, T_v = 0.5): without it the pore
+// pressure carries a row-to-row saw-tooth of 9.3 % of u0 (max second
+// difference over the rows), with delta = 0.1 of 0.28 % (the closed form's
+// own second difference at this spacing: 0.11 %); the profile's max error
+// falls from 7.5 % to 4.8 % of u0.
+TEST(Consolidation, DensityDiffusionRemovesThePorePressureSawTooth)
+{
+  const auto plain    = run_consolidation({0.5}, 0.005, 0.0);
+  const auto diffused = run_consolidation({0.5}, 0.005, 0.1);
+  EXPECT_GT(plain.saw_tooth[0], 0.05);
+  EXPECT_LT(diffused.saw_tooth[0], 0.01);
+  EXPECT_LT(diffused.max_error[0], plain.max_error[0]);
 }
 
 // What holds: the loaded column runs at the acoustic CFL limit (P3 eq.

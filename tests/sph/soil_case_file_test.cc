@@ -421,3 +421,22 @@ TEST(SoilCaseFile, OutletLayersAndTheCrestMonitorAreReadAndChecked)
   EXPECT_NE(one.find("'Crest monitor/Crest'"), std::string::npos) << one;
   EXPECT_NE(one.find("two x values"), std::string::npos) << one;
 }
+
+// The pore water's density diffusion (solver.h, delta-SPH): off unless the
+// case says so; a delta outside [0, 1] is refused, naming the file, the
+// entry and the value.
+TEST(SoilCaseFile, PoreWaterDensityDiffusionIsReadAndChecked)
+{
+  const seepfail::coupling::Case plain(write_case("delta0.prm", column_case()));
+  EXPECT_EQ(plain.sph().numerics.pore_water_density_diffusion, 0.0);
+  const std::string              numerics = "  subsection Numerics\n"
+                                            "    set Pore water density diffusion = ";
+  const seepfail::coupling::Case on(
+    write_case("delta.prm", column_case("", numerics + "0.1\n  end\n")));
+  EXPECT_EQ(on.sph().numerics.pore_water_density_diffusion, 0.1);
+  const auto m = error_of(
+    write_case("bad_delta.prm", column_case("", numerics + "-0.1\n  end\n")));
+  EXPECT_NE(m.find("bad_delta.prm"), std::string::npos) << m;
+  EXPECT_NE(m.find("Pore water density diffusion"), std::string::npos) << m;
+  EXPECT_NE(m.find("-0.1"), std::string::npos) << m;
+}

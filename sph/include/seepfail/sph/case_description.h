@@ -131,6 +131,9 @@ namespace seepfail::sph
     /** Steps between linear MLS filters of the pore water's true density,
      *  0 = never (SolverParameters::pore_water_filter_interval). */
     unsigned int pore_water_filter_interval = 0;
+    /** delta of the pore water's density diffusion, 0 = off
+     *  (SolverParameters::pore_water_density_diffusion). */
+    double pore_water_density_diffusion = 0.0;
     /** Tank walls rough for the soil (SolverParameters::
      *  rough_soil_walls). */
     bool rough_soil_walls = false;

@@ -158,6 +158,15 @@ namespace seepfail::sph
     /** Steps between linear MLS filters of the pore water's true density
      *  rho / n (0: never; Solver::smooth_pore_water()). */
     unsigned int pore_water_filter_interval = 0;
+    /** delta of a density diffusion of the pore water's true density rho /
+     *  n in the continuity equation (delta-SPH: Molteni & Colagrossi 2009,
+     *  Comput. Phys. Commun. 180, 861; with the renormalised density
+     *  gradients of Antuono et al. 2010, Comput. Phys. Commun. 181, 532,
+     *  eq. 10), 0: off; Solver::diffuse_pore_water().  It damps the
+     *  row-to-row pressure saw-tooth, which the pressure gradient does not
+     *  see, and leaves linear fields (hydrostatic, steady seepage)
+     *  unchanged. */
+    double pore_water_density_diffusion = 0.0;
     /** Walls rough for the soil: a wall particle carries the soil's stress
      *  with its shear (not mirrored) and the soil's full velocity in the
      *  Morris/Takeda extrapolation (no slip), so that the soil shears
@@ -402,6 +411,10 @@ namespace seepfail::sph
      *  pore_water_filter_interval steps) against the pressure saw-tooth. */
     void
     smooth_pore_water();
+    /** delta-SPH diffusion of the pore water's true density over @p
+     *  step_dt (SolverParameters::pore_water_density_diffusion). */
+    void
+    diffuse_pore_water(double step_dt);
     /** Half kick with the soil-water drag relaxed exactly. */
     void
     kick_with_drag(double half_dt);
@@ -550,6 +563,10 @@ namespace seepfail::sph
      *  [Pa/m]. */
     std::vector<std::array<Eigen::Matrix<double, dim, dim>, dim>>
       stress_gradient;
+    /** Per pore-water particle, the renormalised gradient of its true
+     *  density (diffuse_pore_water) [kg/m^4], and the new densities. */
+    std::vector<Vec<dim>> pore_gradient;
+    std::vector<double>   diffusion_scratch;
   };
 } // namespace seepfail::sph
 
