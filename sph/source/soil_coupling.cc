@@ -454,34 +454,50 @@ namespace seepfail::sph
     pore_gradient.resize(n);
     thread_scratch.resize(n);
     double *t_of = thread_scratch.data();
+    // The layers of a pressure boundary take part as data with the true
+    // density of their prescribed pressure (as in smooth_pore_water()), so
+    // that the diffused field meets the boundary's instead of flattening
+    // the pore water's approach to it; their gradient is taken as the
+    // particle's own.
+    const double pb = prm.background_pressure;
 #pragma omp parallel for schedule(static) if (n > parallel_threshold)
     for (std::size_t i = 0; i < n; ++i)
-      t_of[i] = ps.kind[i] == ParticleKind::fluid && !soil_phase[ps.phase[i]]
-                  ? ps.rho[i] / ps.porosity[i]
-                  : 0.0;
+      {
+        t_of[i] = 0.0;
+        if (ps.kind[i] == ParticleKind::fluid && !soil_phase[ps.phase[i]])
+          t_of[i] = ps.rho[i] / ps.porosity[i];
+        else if (ps.kind[i] == ParticleKind::pressure)
+          t_of[i] = phase_table[ps.phase[i]].density(ps.p[i], pb);
+      }
+    // Pairs of i's own fluid layer [0, nbr_layer_end) and of the layer
+    // group [nbr_fluid_end, nbr_count) that are water of i's phase.
+    const auto each_water_pair = [&](const std::size_t i, const auto &visit) {
+      const std::uint32_t *list = nbr.data() + i * cap;
+      const float         *F    = pair_f.data() + i * cap;
+      for (std::uint32_t q = 0; q < nbr_layer_end[i]; ++q)
+        if (F[q] != 0.0f && ps.phase[list[q]] == ps.phase[i])
+          visit(list[q], double(F[q]), false);
+      for (std::uint32_t q = nbr_fluid_end[i]; q < nbr_count[i]; ++q)
+        if (F[q] != 0.0f && ps.kind[list[q]] == ParticleKind::pressure &&
+            ps.phase[list[q]] == ps.phase[i])
+          visit(list[q], double(F[q]), true);
+    };
 #pragma omp parallel for schedule(static) if (n > parallel_threshold)
     for (std::size_t i = 0; i < n; ++i)
       {
         pore_gradient[i].setZero();
         if (!water(i))
           continue;
-        const std::uint32_t *list = nbr.data() + i * cap;
-        const float         *F    = pair_f.data() + i * cap;
-        const Vec<dim>       xi   = ps.x[i];
-        const double         ti   = t_of[i];
-        Mat                  M    = Mat::Zero();
-        Vec<dim>             S    = Vec<dim>::Zero();
-        // The own (fluid) layer is [0, nbr_layer_end) of the list.
-        for (std::uint32_t q = 0; q < nbr_layer_end[i]; ++q)
-          {
-            const std::uint32_t j = list[q];
-            if (F[q] == 0.0f || ps.phase[j] != ps.phase[i])
-              continue;
-            const Vec<dim> rij  = xi - ps.x[j];
-            const Vec<dim> grad = double(F[q]) * ps.m[j] / ps.rho[j] * rij;
-            M -= grad * rij.transpose();
-            S += (t_of[j] - ti) * grad;
-          }
+        const Vec<dim> xi = ps.x[i];
+        const double   ti = t_of[i];
+        Mat            M  = Mat::Zero();
+        Vec<dim>       S  = Vec<dim>::Zero();
+        each_water_pair(i, [&](const std::uint32_t j, const double F, bool) {
+          const Vec<dim> rij  = xi - ps.x[j];
+          const Vec<dim> grad = F * ps.m[j] / ps.rho[j] * rij;
+          M -= grad * rij.transpose();
+          S += (t_of[j] - ti) * grad;
+        });
         // S = M g for a linear field t = g.x (M symmetric); a near
         // singular M (a corner with few neighbours) gives no gradient.
         if (std::abs(M.determinant()) > 0.25)
@@ -495,22 +511,18 @@ namespace seepfail::sph
         rho_new[i] = ps.rho[i];
         if (!water(i) || !(ps.porosity[i] < 1.0))
           continue;
-        const std::uint32_t *list = nbr.data() + i * cap;
-        const float         *F    = pair_f.data() + i * cap;
-        const Vec<dim>       xi   = ps.x[i];
-        const double         ti   = t_of[i];
-        const Vec<dim>       Gi   = pore_gradient[i];
-        double               sum  = 0;
-        for (std::uint32_t q = 0; q < nbr_layer_end[i]; ++q)
-          {
-            const std::uint32_t j = list[q];
-            if (F[q] == 0.0f || ps.phase[j] != ps.phase[i])
-              continue;
+        const Vec<dim> xi  = ps.x[i];
+        const double   ti  = t_of[i];
+        const Vec<dim> Gi  = pore_gradient[i];
+        double         sum = 0;
+        each_water_pair(
+          i,
+          [&](const std::uint32_t j, const double F, const bool layer) {
             const Vec<dim> xji = ps.x[j] - xi;
-            const double   psi =
-              (t_of[j] - ti) - 0.5 * (Gi + pore_gradient[j]).dot(xji);
-            sum -= ps.m[j] / ps.rho[j] * psi * double(F[q]);
-          }
+            const Vec<dim> Gj  = layer ? Gi : pore_gradient[j];
+            const double   psi = (t_of[j] - ti) - 0.5 * (Gi + Gj).dot(xji);
+            sum -= ps.m[j] / ps.rho[j] * psi * F;
+          });
         const double dtdt = 2.0 * delta * h0 * sound_speed[ps.phase[i]] * sum;
         rho_new[i]        = ps.porosity[i] * (ti + step_dt * dtdt);
       }
