@@ -2,9 +2,13 @@
 // saturated soil column against Darcy's law (Darcy 1856), q = k i.
 //
 // Set-up (2D, dp = 5 mm): a soil column H = 0.1 m high and L = 0.1 m wide
-// fills the whole gap between two open pressure boundaries (inflow layers of
+// fills the whole gap between two open pressure boundaries (layers of
 // porosity n0, PressureBoundary in solver.h): water enters through the top
-// layer and leaves through the bottom one; friction-free side walls.
+// layer (an inflow layer) and leaves through the bottom one (an outlet
+// buffer, PressureBoundary::outflow, whose particles move with the water
+// both ways); friction-free side walls.  The pore water's delta-SPH density
+// diffusion is on (delta = 0.1, SolverParameters::
+// pore_water_density_diffusion).
 // Gravity points down and the head decreases downwards, so the seepage is
 // downward and the seepage force i gamma_w presses the soil onto the bottom
 // layer, which the soil sees as a wall (a filter the water passes): the
@@ -136,6 +140,7 @@ namespace
         b.pressures       = {p_top};
         b.porosity        = n0;
         b.inflow          = true;
+        b.outflow         = !top; // the bottom layer lets the water out
         c.pressure_boundaries.push_back(b);
       }
     for (const char *phase : {"water", "soil"})
@@ -145,10 +150,11 @@ namespace
         f.box   = Box{{0, 0, 0}, {L, H, 0}};
         c.fills.push_back(f);
       }
-    c.numerics.av_alpha                   = 0.02;
-    c.numerics.wall_condition             = "free slip";
-    c.numerics.hydrostatic_initialisation = false; // steady field below
-    auto prm                              = solver_parameters<2>(c);
+    c.numerics.av_alpha                     = 0.02;
+    c.numerics.wall_condition               = "free slip";
+    c.numerics.hydrostatic_initialisation   = false; // steady field below
+    c.numerics.pore_water_density_diffusion = 0.1;
+    auto prm                                = solver_parameters<2>(c);
     for (auto &b : prm.pressure_boundaries)
       b.density = (1.0 - i_grad) * rho_w; // continue the steady p(y)
     const auto steady_p = [&](const double y) {
@@ -243,42 +249,50 @@ namespace
     return r;
   }
 
+  /** Within 3 % of k i at 0.05 s and, still, at 0.2 s (steady). */
   void
   check_darcy(const double k)
   {
-    const auto r = run_darcy_column(k, 0.05);
-    EXPECT_NEAR(r.q_measured / r.q_darcy, 1.0, 0.03);
-    EXPECT_LT(r.max_dt_gap, 1e-12); // dt is the acoustic limit at every step
+    for (const double t_end : {0.05, 0.2})
+      {
+        const auto r = run_darcy_column(k, t_end);
+        EXPECT_NEAR(r.q_measured / r.q_darcy, 1.0, 0.03) << "t = " << t_end;
+        EXPECT_LT(r.max_dt_gap, 1e-12); // dt: the acoustic limit, every step
+      }
   }
 } // namespace
 
-// k = 1e-7 m/s (1e-5 cm/s).  Measured: -1.68 %, dt = acoustic limit at
-// every step (gap 0), 3611 steps, about 8 s in Release on a loaded
-// two-core machine (-1.47 % before the side walls carried the soil's
-// continued stress; +294 % before the drag's partial density fix in
-// soil_coupling.cc).
+// k = 1e-7 m/s (1e-5 cm/s).  Measured: +1.22 % at 0.05 s, +0.56 % at 0.2
+// s, dt = acoustic limit at every step (gap 0).  With the bottom layer
+// inflow-only and no density diffusion (the set-up before): -1.68 % at
+// 0.05 s; outlet without the diffusion: -5.1 % at 0.05 s, -14 % at 0.2 s
+// (the soil's noise, max speed 5e-4 m/s, against a Darcy speed of 1.25e-7
+// m/s); inflow-only with the diffusion: +0.58 %, -1.18 %.
 TEST(DarcyColumn, SeepageIsKTimesGradientWithinThreePercentAtK1em7)
 {
   check_darcy(1e-7);
 }
 
-// k = 1e-4 m/s (1e-2 cm/s).  NOT MET, hence disabled.  Measured: -3.48 %
-// (dt = acoustic limit at every step, 4083 steps, 7 s), and the error grows
-// with time (-16 % at 0.2 s in the 6-particle column): the bottom (outflow)
-// layer stays at rest (PressureBoundary moves a layer with the fluid only
-// for inflow), so the pore water that flows into it is compressed by the
-// continuity equation until it crosses the face (dp / v = 40 s here); the
-// pressure in the bottom rows rises (+36 % of p in the bottom row at 0.2 s)
-// and the gradient across the column falls.
-TEST(DarcyColumn, DISABLED_SeepageIsKTimesGradientWithinThreePercentAtK1em4)
+// k = 1e-4 m/s (1e-2 cm/s).  Measured: -1.79 % at 0.05 s, +0.79 % at 0.2 s
+// (dt = acoustic limit at every step).  With the bottom layer inflow-only
+// (at rest for an outflow) it was -3.48 % at 0.05 s and -16 % at 0.2 s: the
+// pore water that flowed into the layer was compressed by the continuity
+// equation until it crossed the face (dp / v = 40 s), the pressure in the
+// bottom rows rose (+36 % of p in the bottom row at 0.2 s) and the gradient
+// across the column fell; outlet without the diffusion: -1.87 %, +2.18 %;
+// inflow-only with the diffusion: -4.72 %, -4.83 %.
+TEST(DarcyColumn, SeepageIsKTimesGradientWithinThreePercentAtK1em4)
 {
   check_darcy(1e-4);
 }
 
 // k = 1e-10 m/s (1e-8 cm/s).  NOT MET, hence disabled.  Measured: q =
-// -7.5e-10 m/s against k i = 5e-11 m/s (dt = acoustic limit at every step,
-// 3718 steps, 6.4 s; +1.5e-7 m/s before the drag's partial density of the
-// other layer was made a Shepard average, soil_coupling.cc).  What is left
+// 6.2e-10 m/s at 0.05 s and 6.3e-10 m/s at 0.2 s against k i = 5e-11 m/s
+// (the same noise floor, 6e-10 m/s, is the 1.2 % of the k = 1e-7 column);
+// before the outlet and the diffusion -7.5e-10 m/s (dt = acoustic limit at
+// every step, 3718 steps, 6.4 s; +1.5e-7 m/s before the drag's partial
+// density of the other layer was made a Shepard average,
+// soil_coupling.cc).  What is left
 // is noise of the soil, not Darcy's slip: the exact relaxation is a
 // per-particle (Jacobi) update against the interpolated other layer, so the
 // relative velocity after a kick keeps (1 - alpha)(1 - S I) v_w (alpha =
@@ -294,8 +308,8 @@ TEST(DarcyColumn, DISABLED_SeepageIsKTimesGradientWithinThreePercentAtK1em10)
 // The drag reads each soil particle's own conductivity: Kozeny-Carman with
 // k_ref = 1e-7 m/s at n_ref = 0.35 gives the column (n0 = 0.4) k = 1.75187
 // k_ref (permeability_test.cc), and the seepage must follow that k, not
-// k_ref.  Measured: -0.83 % of k i = 8.76e-8 m/s (constant k = 1e-7 m/s:
-// -1.68 %).
+// k_ref.  Measured: +0.73 % of k i = 8.76e-8 m/s (constant k = 1e-7 m/s:
+// +1.22 %; -0.83 % in the set-up before the outlet and the diffusion).
 TEST(DarcyColumn, SeepageFollowsTheKozenyCarmanConductivity)
 {
   const auto r = run_darcy_column(1e-7, 0.05, 0.35);
