@@ -31,11 +31,22 @@ namespace seepfail::sph
     bottom.reference_level = o.H;
     bottom.pressures       = {rho_w * g * o.Hw};
     bottom.porosity        = n0;
+    // Both ways: a heaving column draws water in fast, and the surges of
+    // a heave push some back (at 1.2 i_cr an inflow-only layer packed, 70
+    // particles against 30, and stopped the run).
+    bottom.outflow = true;
     PressureBoundaryDescription upper;
     upper.box             = Box{{0, top, 0}, {o.L, top + t, 0}};
     upper.reference_level = top;
     upper.pressures       = {0.0};
-    c.pressure_boundaries = {bottom, upper};
+    // An outlet buffer: the layer lies inside the domain (which extends
+    // above it), so it names its face's direction; without it the layer was
+    // closed, the water that the seepage carries up was held under it, and
+    // its head rose (1.3 dp above hydrostatic in 0.3 s at 1.05 i_cr, enough
+    // to bring the gradient across the soil back to i_cr).
+    upper.inflow_direction = {0, -1, 0};
+    upper.outflow          = true;
+    c.pressure_boundaries  = {bottom, upper};
     FillRegion w;
     w.phase = water.name;
     w.box   = Box{{0, 0, 0}, {o.L, top, 0}};

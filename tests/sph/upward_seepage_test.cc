@@ -16,9 +16,15 @@
 // phi laterally.
 //
 // Measured: the mean vertical displacement of the soil after 0.2 s, in
-// particle spacings.  At rest it stays below 0.1 dp; lifting as a plug
-// at i = 1.05 i_cr the net upward force (i - i_cr) gamma_w accelerates the
-// column at about 0.25 m/s^2, a rise of 5 mm = 1 dp in 0.2 s.
+// particle spacings, and the mean soil velocity at the end.  At rest it
+// stays below 0.01 dp; a free plug at i = 1.05 i_cr, the net upward force
+// (i - i_cr) gamma_w over the mixture's density, would accelerate at about
+// 0.25 m/s^2 and rise 5 mm = 1 dp in 0.2 s; the column rises at a steady
+// few mm/s instead (the water has to follow it through the bottom layer),
+// and a rise of 0.05 dp with the column still moving counts as heave.
+// Both layers are outlet buffers (PressureBoundary::outflow): the seepage
+// leaves through the top one, and the bottom one lets a surging column push
+// water back.
 #include "sph_test_cases.h"
 
 #include <seepfail/sph/drag.h>
@@ -49,12 +55,14 @@ namespace
   SeepageResult
   run_upward_seepage(const double       i_over_icr,
                      const double       t_end,
-                     const unsigned int pore_water_filter = 0)
+                     const unsigned int pore_water_filter = 0,
+                     const double       density_diffusion = 0.0)
   {
     SeepageBlockOptions o; // L 0.05, H 0.1, Hw 0.03, dp 5 mm
     o.i_over_icr = i_over_icr;
     auto b       = upward_seepage_block(o, water(20.0), soil(1e-4));
-    b.prm.pore_water_filter_interval = pore_water_filter;
+    b.prm.pore_water_filter_interval   = pore_water_filter;
+    b.prm.pore_water_density_diffusion = density_diffusion;
     SeepageResult r;
     r.i_cr = b.i_cr;
     std::vector<double> y0;
@@ -84,7 +92,8 @@ namespace
     r.mean_rise = sum / n - mean_y0;
     r.mean_soil_v_y /= n;
     std::cout << "upward seepage i/i_cr = " << i_over_icr << " (i_cr " << r.i_cr
-              << ", pore water filter every " << pore_water_filter << " steps"
+              << ", pore water filter every " << pore_water_filter
+              << " steps, density diffusion " << density_diffusion
               << "), t = " << t_end << " s: mean rise " << r.mean_rise / o.dp
               << " dp, mean soil v_y " << r.mean_soil_v_y
               << " m/s, max soil speed " << r.max_soil_v << " m/s, "
@@ -94,8 +103,9 @@ namespace
 } // namespace
 
 // Terzaghi's criterion bracketed at +-10 %: the column stays at 0.9 i_cr
-// and heaves at 1.1 i_cr.  Measured (t = 0.15 s): mean rise 3.3e-4 dp at
-// 0.9 i_cr, 0.095 dp at 1.1 i_cr.
+// and heaves at 1.1 i_cr.  Measured (t = 0.15 s): mean rise 4.8e-4 dp at
+// 0.9 i_cr, 0.11 dp at 1.1 i_cr (3.7e-4 m/s); with the density diffusion
+// of the next test 5.6e-5 dp and 0.21 dp (9.3e-3 m/s).
 TEST(UpwardSeepage, GroundStaysBelowAndHeavesAboveCriticalGradient)
 {
   const double dp = 0.005;
@@ -103,40 +113,37 @@ TEST(UpwardSeepage, GroundStaysBelowAndHeavesAboveCriticalGradient)
   EXPECT_GT(run_upward_seepage(1.1, 0.15).mean_rise, 0.05 * dp);
 }
 
-// The brief's target: the onset within 5 % of i_cr.  NOT MET, hence
-// disabled.  Measured at t = 0.2 s, mean rise in dp (mean soil velocity):
-// 0.9 i_cr 0.0006 (2.8e-5 m/s), 0.95 i_cr 0.027 (1.2e-3 m/s, rising from
-// 0.1 s on), 1.05 i_cr 0.092, 1.1 i_cr 0.115, 1.2 i_cr 0.16: the onset lies
-// between 0.90 and 0.95 i_cr.  Since the soil's continuity sees the inflow
-// layer at rest (SoilNextToTheInflowLayerKeepsItsDensity below): 0.95 i_cr
-// 0.012 dp (8.5e-4 m/s), 1.05 i_cr 0.049 dp: both sides just miss (0.01
-// and 0.05 dp).  At 0.95 i_cr the margin of the effective
-// stress, 0.05 gamma' H = 49 Pa at the base, is about four times the pore
-// pressure noise of the weakly compressible water (~1 % of rho_w g d), and
-// the top of the column, where sigma'_v goes to zero, moves first.  Above
-// i_cr the column rises far slower than a free plug ((i - i_cr) gamma_w
-// over the mixture's density would lift it 9 dp in 0.3 s at 1.2 i_cr; it
-// rose 0.23 dp): the inflow layer under the column is not yet checked for
-// how fast it lets water follow a rising soil.
-TEST(UpwardSeepage, DISABLED_OnsetWithinFivePercentOfCriticalGradient)
+// The brief's target: the onset within 5 % of i_cr, with the pore water's
+// delta-SPH density diffusion (delta = 0.1, SolverParameters::
+// pore_water_density_diffusion).  Measured at t = 0.2 s, mean rise in dp
+// (mean soil velocity at the end): 0.95 i_cr 4.4e-5 (2.3e-6 m/s, at rest),
+// 1.05 i_cr 0.149 (4.6e-3 m/s, rising; 0.24-0.28 dp at 0.3 s).  Without
+// the diffusion 0.95 i_cr crept 0.030 dp (2.1e-3 m/s: the pore pressure's
+// saw-tooth, about a quarter of the 49 Pa margin of the effective stress
+// at the base, let the top of the column move) and 1.05 i_cr rose 0.087
+// dp and stopped.  Before the top layer was an outlet (seepage_block.cc)
+// the water the seepage carried up was held under a closed layer, its head
+// rose 1.3 dp above hydrostatic in 0.3 s and brought the gradient across
+// the soil back to i_cr: every column above i_cr lifted by a fraction of dp
+// and stopped (1.05 i_cr: 0.036 dp with the diffusion).
+TEST(UpwardSeepage, OnsetWithinFivePercentOfCriticalGradient)
 {
-  const double dp = 0.005;
-  EXPECT_LT(run_upward_seepage(0.95, 0.2).mean_rise, 0.01 * dp);
-  EXPECT_GT(run_upward_seepage(1.05, 0.2).mean_rise, 0.05 * dp);
+  const double dp    = 0.005;
+  const auto   below = run_upward_seepage(0.95, 0.2, 0, 0.1);
+  const auto   above = run_upward_seepage(1.05, 0.2, 0, 0.1);
+  EXPECT_LT(below.mean_rise, 0.01 * dp);
+  EXPECT_LT(std::abs(below.mean_soil_v_y), 1e-4);
+  EXPECT_GT(above.mean_rise, 0.05 * dp);
+  EXPECT_GT(above.mean_soil_v_y, 1e-3); // still rising
 }
 
 // With the pore water's pressure saw-tooth filtered (linear MLS of rho/n
 // every 20 steps, Solver::smooth_pore_water(), as in the sheet-pile cases)
 // the ground holds at 0.95 i_cr, and heaves at 1.2 i_cr.  Measured (t = 0.2
-// s, mean rise in dp, mean soil v_y at the end): 0.95 i_cr -9.4e-5
-// (-3.7e-6 m/s; unfiltered 0.027 dp, 1.2e-3 m/s), 1.05 i_cr 0.024 and at
-// rest (unfiltered 0.092), 1.1 i_cr 0.051 and at rest, 1.2 i_cr 0.105
-// (1.2e-3 m/s, rising).  Below i_cr the filter removes the noise that let
-// the top of the column creep; above it the column lifts by a fraction of
-// dp and stops up to 1.1 i_cr: the heave needs water to follow the soil
-// through the inflow layer, and how fast that layer lets it is not
-// checked (see the disabled test above), so the onset is bracketed here
-// as (0.95, 1.2] i_cr, not within 5 %.
+// s, mean rise in dp, mean soil v_y at the end): 0.95 i_cr 4.5e-5 (1.4e-6
+// m/s), 1.2 i_cr 0.33 (surging: mean v_y -0.024 m/s, max soil speed 0.059
+// m/s).  With the closed top layer (before) the column stopped up to 1.1
+// i_cr (0.05 dp) and rose 0.105 dp at 1.2 i_cr.
 TEST(UpwardSeepage, FilteredGroundHoldsAtNinetyFivePercentAndHeavesAbove)
 {
   const double dp = 0.005;
