@@ -561,6 +561,17 @@ namespace seepfail::sph
           throw std::runtime_error(
             "SPH entry 'Pressure boundaries': an inflow box must touch the "
             "domain on one face only");
+        // An open layer whose box neither lies against a face of the domain
+        // nor names its direction would silently be a closed one: the
+        // fluid it should let in or out would be held at it (a seepage
+        // block's top layer inside the domain raised the head under it).
+        if (b.inflow && pbnd.inflow_normal.squaredNorm() == 0)
+          throw std::runtime_error(
+            "SPH entry 'Pressure boundaries': the open boundary of phase '" +
+            b.phase +
+            "' lies against no face of the domain; put its box against "
+            "one face, name its direction ('; inflow -y' and the like), or "
+            "end the item with '; closed'");
         p.pressure_boundaries.push_back(pbnd);
       }
     for (const auto &r : c.rainfalls)

@@ -352,3 +352,29 @@ TEST(PressureBoundary, AnOutletKeepsItsCountAndTheColumnFallsFreely)
   EXPECT_LE(layer(), n0 + 20);
   EXPECT_GE(layer(), n0 - 20);
 }
+
+// An open pressure boundary whose box lies against no face of the domain and
+// names no direction is refused, naming the entry and the ways out (it would
+// otherwise be a closed layer: the seepage block's top layer was one, and
+// the water its seepage carried up raised the head under it).
+TEST(PressureBoundary, AnOpenLayerAgainstNoFaceOfTheDomainIsRefused)
+{
+  auto c = column_on_layer(0.0, true, false);
+  c.domain.lower[1] -= 0.01; // the layer's box now lies inside the domain
+  std::string message;
+  try
+    {
+      solver_parameters<2>(c);
+    }
+  catch (const std::exception &e)
+    {
+      message = e.what();
+    }
+  EXPECT_NE(message.find("'Pressure boundaries'"), std::string::npos)
+    << message;
+  EXPECT_NE(message.find("lies against no face"), std::string::npos) << message;
+  EXPECT_NE(message.find("'; closed'"), std::string::npos) << message;
+  // Closed, the same box is accepted.
+  c.pressure_boundaries[0].inflow = false;
+  EXPECT_NO_THROW(solver_parameters<2>(c));
+}
