@@ -446,62 +446,74 @@ namespace seepfail::sph
     const double      delta = prm.pore_water_density_diffusion;
     // Gradients for all water particles (the free water beside the ground
     // is data for the pore water's psi); only the pore water (n < 1) is
-    // diffused.
-    const auto water = [&](const std::size_t i) {
-      return ps.kind[i] == ParticleKind::fluid && !soil_phase[ps.phase[i]] &&
-             phase_table[ps.phase[i]].model == PhaseModel::tait_water;
-    };
-    pore_gradient.resize(n);
-    thread_scratch.resize(n);
-    double *t_of = thread_scratch.data();
-    // The layers of a pressure boundary take part as data with the true
-    // density of their prescribed pressure (as in smooth_pore_water()), so
-    // that the diffused field meets the boundary's instead of flattening
-    // the pore water's approach to it; their gradient is taken as the
-    // particle's own.
+    // diffused.  The layers of a pressure boundary take part as data with
+    // the true density of their prescribed pressure (as in
+    // smooth_pore_water()), so that the diffused field meets the
+    // boundary's instead of flattening the pore water's approach to it;
+    // their gradient is taken as the particle's own.
     const double pb = prm.background_pressure;
+    pore_data.resize(n);
+    PoreDatum *D = pore_data.data();
 #pragma omp parallel for schedule(static) if (n > parallel_threshold)
     for (std::size_t i = 0; i < n; ++i)
       {
-        t_of[i] = 0.0;
-        if (ps.kind[i] == ParticleKind::fluid && !soil_phase[ps.phase[i]])
-          t_of[i] = ps.rho[i] / ps.porosity[i];
+        PoreDatum &d = D[i];
+        d.x          = ps.x[i];
+        d.G.setZero();
+        d.V            = ps.m[i] / ps.rho[i];
+        d.t            = 0.0;
+        d.phase        = -1;
+        const auto &ph = phase_table[ps.phase[i]];
+        if (ph.model != PhaseModel::tait_water)
+          continue;
+        if (ps.kind[i] == ParticleKind::fluid)
+          {
+            d.t     = ps.rho[i] / ps.porosity[i];
+            d.phase = ps.phase[i];
+          }
         else if (ps.kind[i] == ParticleKind::pressure)
-          t_of[i] = phase_table[ps.phase[i]].density(ps.p[i], pb);
+          {
+            d.t     = ph.density(ps.p[i], pb);
+            d.phase = ps.phase[i];
+          }
       }
+    const auto water = [&](const std::size_t i) {
+      return ps.kind[i] == ParticleKind::fluid && D[i].phase >= 0;
+    };
     // Pairs of i's own fluid layer [0, nbr_layer_end) and of the layer
-    // group [nbr_fluid_end, nbr_count) that are water of i's phase.
+    // group [nbr_fluid_end, nbr_count) (walls have no phase here) that are
+    // water of i's phase.
     const auto each_water_pair = [&](const std::size_t i, const auto &visit) {
       const std::uint32_t *list = nbr.data() + i * cap;
       const float         *F    = pair_f.data() + i * cap;
+      const std::int32_t   phi  = D[i].phase;
       for (std::uint32_t q = 0; q < nbr_layer_end[i]; ++q)
-        if (F[q] != 0.0f && ps.phase[list[q]] == ps.phase[i])
-          visit(list[q], double(F[q]), false);
+        if (F[q] != 0.0f && D[list[q]].phase == phi)
+          visit(D[list[q]], double(F[q]), false);
       for (std::uint32_t q = nbr_fluid_end[i]; q < nbr_count[i]; ++q)
-        if (F[q] != 0.0f && ps.kind[list[q]] == ParticleKind::pressure &&
-            ps.phase[list[q]] == ps.phase[i])
-          visit(list[q], double(F[q]), true);
+        if (F[q] != 0.0f && D[list[q]].phase == phi)
+          visit(D[list[q]], double(F[q]), true);
     };
 #pragma omp parallel for schedule(static) if (n > parallel_threshold)
     for (std::size_t i = 0; i < n; ++i)
       {
-        pore_gradient[i].setZero();
         if (!water(i))
           continue;
-        const Vec<dim> xi = ps.x[i];
-        const double   ti = t_of[i];
+        const Vec<dim> xi = D[i].x;
+        const double   ti = D[i].t;
         Mat            M  = Mat::Zero();
         Vec<dim>       S  = Vec<dim>::Zero();
-        each_water_pair(i, [&](const std::uint32_t j, const double F, bool) {
-          const Vec<dim> rij  = xi - ps.x[j];
-          const Vec<dim> grad = F * ps.m[j] / ps.rho[j] * rij;
+        each_water_pair(i, [&](const PoreDatum &dj, const double F, bool) {
+          const Vec<dim> rij  = xi - dj.x;
+          const Vec<dim> grad = F * dj.V * rij;
           M -= grad * rij.transpose();
-          S += (t_of[j] - ti) * grad;
+          S += (dj.t - ti) * grad;
         });
         // S = M g for a linear field t = g.x (M symmetric); a near
         // singular M (a corner with few neighbours) gives no gradient.
+        // (Writes only D[i].G, which this pass does not read.)
         if (std::abs(M.determinant()) > 0.25)
-          pore_gradient[i] = M.inverse() * S;
+          D[i].G = M.inverse() * S;
       }
     std::vector<double> &rho_new = diffusion_scratch;
     rho_new.resize(n);
@@ -511,17 +523,17 @@ namespace seepfail::sph
         rho_new[i] = ps.rho[i];
         if (!water(i) || !(ps.porosity[i] < 1.0))
           continue;
-        const Vec<dim> xi  = ps.x[i];
-        const double   ti  = t_of[i];
-        const Vec<dim> Gi  = pore_gradient[i];
+        const Vec<dim> xi  = D[i].x;
+        const double   ti  = D[i].t;
+        const Vec<dim> Gi  = D[i].G;
         double         sum = 0;
         each_water_pair(
           i,
-          [&](const std::uint32_t j, const double F, const bool layer) {
-            const Vec<dim> xji = ps.x[j] - xi;
-            const Vec<dim> Gj  = layer ? Gi : pore_gradient[j];
-            const double   psi = (t_of[j] - ti) - 0.5 * (Gi + Gj).dot(xji);
-            sum -= ps.m[j] / ps.rho[j] * psi * F;
+          [&](const PoreDatum &dj, const double F, const bool layer) {
+            const Vec<dim> xji = dj.x - xi;
+            const Vec<dim> Gj  = layer ? Gi : dj.G;
+            const double   psi = (dj.t - ti) - 0.5 * (Gi + Gj).dot(xji);
+            sum -= dj.V * psi * F;
           });
         const double dtdt = 2.0 * delta * h0 * sound_speed[ps.phase[i]] * sum;
         rho_new[i]        = ps.porosity[i] * (ti + step_dt * dtdt);

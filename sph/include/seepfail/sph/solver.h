@@ -563,10 +563,20 @@ namespace seepfail::sph
      *  [Pa/m]. */
     std::vector<std::array<Eigen::Matrix<double, dim, dim>, dim>>
       stress_gradient;
-    /** Per pore-water particle, the renormalised gradient of its true
-     *  density (diffuse_pore_water) [kg/m^4], and the new densities. */
-    std::vector<Vec<dim>> pore_gradient;
-    std::vector<double>   diffusion_scratch;
+    /** What diffuse_pore_water() reads of a neighbour, packed so that a
+     *  pair touches one place: position, the renormalised gradient of the
+     *  true density [kg/m^4], volume m / rho, true density, and the water
+     *  phase the particle counts for (-1: none). */
+    struct PoreDatum
+    {
+      Vec<dim>     x;
+      Vec<dim>     G;
+      double       V;
+      double       t;
+      std::int32_t phase;
+    };
+    std::vector<PoreDatum> pore_data;
+    std::vector<double>    diffusion_scratch; ///< the new densities
   };
 } // namespace seepfail::sph
 
