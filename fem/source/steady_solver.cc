@@ -101,11 +101,72 @@ namespace seepfail::fem
     PETScWrappers::MPI::Vector base(owned, comm), delta(owned, comm);
     double                     previous_norm = -1, last_change = 0;
     double                     eta = sp.newton_forcing;
+    // The line search's test of a full step, ||R(psi + delta)|| <= (1 -
+    // 1e-4) ||R(psi)||, needs the residual at the step's end, which the
+    // next iteration's fused assembly of residual and Jacobian computes
+    // anyway (with the same constraints: the active set is updated after
+    // the test).  So a step that is not yet a candidate for convergence is
+    // taken at full length and tested there ("deferred"); only when it
+    // fails are the halved steps evaluated, and the system assembled again
+    // at the accepted point.  The iterates are those of testing at once;
+    // one residual evaluation per iteration is saved (box3d: residuals
+    // were a quarter of the run).
+    bool         deferred    = false;
+    double       norm_before = 0; // ||R|| where the deferred step started
+    double       full_change = 0; // |delta|_inf of the step
+    unsigned int n_trials    = 6; // step lengths tried: 1, 1/2, 1/4, ...
+    // Halve the step from psi = base + delta until ||R|| drops; @p norm is
+    // ||R|| at the full step.  Then the active set at the accepted point.
+    const auto line_search = [&](double norm, double &lambda) {
+      lambda = 1;
+      bool descent =
+        std::isfinite(norm) && norm <= (1 - 1e-4 * lambda) * norm_before;
+      for (unsigned int ls = 1; ls < n_trials && !descent; ++ls)
+        {
+          lambda *= 0.5;
+          psi_owned = base;
+          psi_owned.add(lambda, delta);
+          psi  = psi_owned;
+          norm = residual_norm(dt);
+          descent =
+            std::isfinite(norm) && norm <= (1 - 1e-4 * lambda) * norm_before;
+        }
+      last_change                 = lambda * full_change;
+      stats.last_change           = last_change;
+      const unsigned int switches = update_boundary_nodes(t, true);
+      if (verbose && root)
+        std::cerr << "    newton: |R| " << norm_before << " -> " << norm
+                  << ", step " << lambda << ", change " << last_change
+                  << " m, eta " << eta << ", " << switches << " switches"
+                  << (capillary_scale < 1 ? ", beta " : "")
+                  << (capillary_scale < 1 ? std::to_string(capillary_scale)
+                                          : "")
+                  << "\n";
+      // no descent along the Newton direction (and no active-set change
+      // that would explain it): Newton is lost from here
+      return descent || switches > 0 ? switches
+                                     : std::numeric_limits<unsigned int>::max();
+    };
+    constexpr unsigned int lost = std::numeric_limits<unsigned int>::max();
     for (unsigned int it = 1; it <= sp.max_iterations; ++it)
       {
         impose_boundary_values();
         assemble_newton_system(false, t, dt);
-        const double norm0 = rhs.l2_norm();
+        double norm0 = rhs.l2_norm();
+        if (deferred) // the test of the last step, at its end point
+          {
+            deferred = false;
+            double             lambda;
+            const unsigned int switches = line_search(norm0, lambda);
+            if (switches == lost)
+              return false;
+            if (lambda < 1 || switches > 0)
+              {
+                impose_boundary_values();
+                assemble_newton_system(false, t, dt);
+                norm0 = rhs.l2_norm();
+              }
+          }
         if (previous_norm > 0) // Eisenstat-Walker choice 2, safeguarded
           eta = std::clamp(std::max(0.9 * std::pow(norm0 / previous_norm, 2),
                                     0.9 * eta * eta),
@@ -161,10 +222,6 @@ namespace seepfail::fem
             constraints.distribute(delta);
             n_clipped = Utilities::MPI::sum(n_clipped, comm);
           }
-        // backtracking on ||R||: halve the step until the residual drops
-        double lambda  = 1;
-        double norm    = 0;
-        bool   descent = false;
         // A clipped direction need not descend on ||R|| (while the front
         // moves into dry soil the residual is dominated by the few wetted
         // nodes): after two halvings Newton is lost, and a transient step
@@ -175,44 +232,31 @@ namespace seepfail::fem
         // cap) before Picard took the step all the same; 105 456 cells:
         // 153 Newton and 1 440 Krylov iterations with it, 146 and 941
         // without, the same water balance error to six digits.
-        const unsigned int n_trials = n_clipped > 0 ? 3 : 6;
-        for (unsigned int ls = 0; ls < n_trials && !descent; ++ls)
-          {
-            if (ls > 0)
-              lambda *= 0.5;
-            psi_owned = base;
-            psi_owned.add(lambda, delta);
-            psi  = psi_owned;
-            norm = residual_norm(dt);
-            descent =
-              std::isfinite(norm) && norm <= (1 - 1e-4 * lambda) * norm0;
-          }
-        const double previous_change = last_change;
-        last_change                  = lambda * delta.linfty_norm();
-        stats.last_change            = last_change;
-        const unsigned int switches  = update_boundary_nodes(t, true);
+        n_trials    = n_clipped > 0 ? 3 : 6;
+        norm_before = norm0;
+        full_change = delta.linfty_norm();
+        psi_owned   = base;
+        psi_owned.add(1.0, delta);
+        psi = psi_owned;
         ++stats.nonlinear_iterations;
-        if (verbose && root)
-          std::cerr << "    newton " << it << ": |R| " << norm0 << " -> "
-                    << norm << ", step " << lambda << ", change " << last_change
-                    << " m, eta " << eta << ", " << switches << " switches"
-                    << (capillary_scale < 1 ? ", beta " : "")
-                    << (capillary_scale < 1 ? std::to_string(capillary_scale)
-                                            : "")
-                    << "\n";
-        // no descent along the Newton direction (and no active-set change
-        // that would explain it): Newton is lost from here
-        if (!descent && switches == 0)
-          return false;
         // Converged when the update, or the error left after it, is below
         // the tolerance; the error estimate |d_k| q / (1 - q) with the
         // contraction q = |d_k| / |d_{k-1}| holds once Newton converges fast
-        // (q < 0.1; Deuflhard 2004, sec. 2.1), so one solve fewer is needed
-        const double q =
-          previous_change > 0 ? last_change / previous_change : 1.0;
-        const double left = q < 0.1 ? last_change * q / (1 - q) : last_change;
-        if ((last_change < tolerance || left < tolerance) && switches == 0 &&
-            lambda == 1)
+        // (q < 0.1; Deuflhard 2004, sec. 2.1), so one solve fewer is needed.
+        // Such a step is tested at once (it may be the last), others at the
+        // next assembly.
+        const double q    = last_change > 0 ? full_change / last_change : 1.0;
+        const double left = q < 0.1 ? full_change * q / (1 - q) : full_change;
+        if (full_change >= tolerance && left >= tolerance)
+          {
+            deferred = true;
+            continue;
+          }
+        double             lambda;
+        const unsigned int switches = line_search(residual_norm(dt), lambda);
+        if (switches == lost)
+          return false;
+        if (switches == 0 && lambda == 1)
           return true;
       }
     return false;
