@@ -221,9 +221,11 @@ namespace seepfail::fem
             << " s, water balance " << problem.water_balance().relative_error()
             << " (inflow " << problem.water_balance().inflow << " m^3)\n"
             << "time split (rank 0): assembly " << problem.assembly_seconds
-            << " s, residuals " << problem.residual_seconds << " s, AMG setup "
-            << problem.amg_setup_seconds() << " s in " << problem.n_amg_setups()
-            << ", Krylov " << problem.krylov_seconds() << " s\n";
+            << " s in " << problem.n_assemblies << ", residuals "
+            << problem.residual_seconds << " s in " << problem.n_residuals
+            << ", AMG setup " << problem.amg_setup_seconds() << " s in "
+            << problem.n_amg_setups() << ", Krylov " << problem.krylov_seconds()
+            << " s\n";
     }
   } // namespace
 

@@ -23,8 +23,12 @@
 //   grad(phi_i) at each Gauss point, is kept from the previous cell when
 //   FEValues finds the cell a translation of it (structured meshes), so the
 //   matrix is sum_q k_r(psi_q) S^q plus the slope terms;
-// - a cell without constrained DoFs adds its whole matrix with one
-//   MatSetValues call; only cells with a constraint go through
+// - a cell without constrained DoFs adds its whole matrix straight into
+//   the value arrays of the PETSc matrix's diagonal and off-diagonal
+//   blocks, at positions tabulated once per sparsity pattern (MatSetValues
+//   searched each entry's row and was 17 % of a box3d run, more than the
+//   cell integration itself); a cell with a row owned elsewhere uses one
+//   MatSetValues call, and only cells with a constraint go through
 //   AffineConstraints::distribute_local_to_global;
 // - residual and load are summed into local arrays and sent to the owners
 //   once, and the right-hand side is -R on the free rows (what the
@@ -41,6 +45,8 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <memory>
+#include <string>
 
 namespace seepfail::fem
 {
@@ -158,6 +164,183 @@ namespace seepfail::fem
           c.psi_old_seen[k][l] = psi_n;
         }
       return c.theta_old[k][l];
+    }
+
+    /// The value arrays of a PETSc AIJ matrix's diagonal and off-diagonal
+    /// blocks (the latter null on one process), held while a cell loop
+    /// adds to them directly at the slots of build_matrix_slots().
+    class MatrixValues
+    {
+    public:
+      explicit MatrixValues(Mat m)
+      {
+        split(m, diagonal_block, off_block, garray);
+        MatSeqAIJGetArray(diagonal_block, &diagonal);
+        if (off_block)
+          MatSeqAIJGetArray(off_block, &off);
+      }
+      ~MatrixValues()
+      {
+        MatSeqAIJRestoreArray(diagonal_block, &diagonal);
+        if (off_block)
+          MatSeqAIJRestoreArray(off_block, &off);
+      }
+      MatrixValues(const MatrixValues &) = delete;
+      MatrixValues &
+      operator=(const MatrixValues &) = delete;
+      /// @p A (n x n, row-major) at the cell's @p slots
+      void
+      add(const int *slots, const double *A, const unsigned int nn) const
+      {
+        for (unsigned int k = 0; k < nn; ++k)
+          {
+            const int s = slots[k];
+            if (s >= 0)
+              diagonal[s] += A[k];
+            else
+              off[-1 - s] += A[k];
+          }
+      }
+      /// the diagonal and off-diagonal SeqAIJ blocks of @p m (and the
+      /// global columns of the latter's local ones)
+      static void
+      split(Mat m, Mat &diagonal, Mat &off, const PetscInt *&columns)
+      {
+        MatType type;
+        MatGetType(m, &type);
+        off     = nullptr;
+        columns = nullptr;
+        if (std::string(type) == MATSEQAIJ)
+          diagonal = m;
+        else
+          {
+            AssertThrow(std::string(type) == MATMPIAIJ,
+                        ExcMessage("the Richards assembly needs an AIJ "
+                                   "matrix, not " +
+                                   std::string(type)));
+            MatMPIAIJGetSeqAIJ(m, &diagonal, &off, &columns);
+          }
+      }
+
+    private:
+      Mat             diagonal_block = nullptr, off_block = nullptr;
+      const PetscInt *garray   = nullptr;
+      PetscScalar    *diagonal = nullptr, *off = nullptr;
+    };
+
+    /// Tabulate, for each locally owned cell whose rows are all owned,
+    /// where its matrix entries are in the value arrays of @p m's blocks
+    /// (the sparsity of an assembled matrix is fixed); mark such cells by
+    /// bit 2 of their flags.
+    template <typename Cache>
+    void
+    build_matrix_slots(Mat m, Cache &c, const unsigned int n)
+    {
+      Mat             diagonal, off;
+      const PetscInt *columns;
+      MatrixValues::split(m, diagonal, off, columns);
+      PetscInt r0, r1;
+      MatGetOwnershipRange(m, &r0, &r1);
+      PetscInt        n_rows, n_off_rows;
+      const PetscInt *ia, *ja, *ib = nullptr, *jb = nullptr;
+      PetscBool       done, done_off = PETSC_TRUE;
+      MatGetRowIJ(diagonal,
+                  0,
+                  PETSC_FALSE,
+                  PETSC_FALSE,
+                  &n_rows,
+                  &ia,
+                  &ja,
+                  &done);
+      if (off)
+        MatGetRowIJ(off,
+                    0,
+                    PETSC_FALSE,
+                    PETSC_FALSE,
+                    &n_off_rows,
+                    &ib,
+                    &jb,
+                    &done_off);
+      AssertThrow(done && done_off,
+                  ExcMessage("PETSc gave no row structure of the matrix"));
+      AssertThrow(ia[n_rows] < std::numeric_limits<int>::max() &&
+                    (!off || ib[n_off_rows] < std::numeric_limits<int>::max()),
+                  ExcMessage("too many matrix entries on one process for "
+                             "the assembly's slots"));
+      const std::size_t n_cells = c.flags.size();
+      c.matrix_slots.assign(n_cells * n * n, 0);
+      for (std::size_t cell = 0; cell < n_cells; ++cell)
+        {
+          const PetscInt *rows = &c.rows[cell * n];
+          int            *slot = &c.matrix_slots[cell * n * n];
+          bool            all  = true;
+          for (unsigned int i = 0; i < n && all; ++i)
+            {
+              if (rows[i] < r0 || rows[i] >= r1)
+                {
+                  all = false;
+                  break;
+                }
+              const PetscInt r = rows[i] - r0;
+              for (unsigned int j = 0; j < n && all; ++j)
+                {
+                  const PetscInt col   = rows[j];
+                  bool           found = false;
+                  if (col >= r0 && col < r1)
+                    for (PetscInt k = ia[r]; k < ia[r + 1] && !found; ++k)
+                      if (ja[k] == col - r0)
+                        {
+                          slot[i * n + j] = static_cast<int>(k);
+                          found           = true;
+                        }
+                  if (!(col >= r0 && col < r1) && off)
+                    for (PetscInt k = ib[r]; k < ib[r + 1] && !found; ++k)
+                      if (columns[jb[k]] == col)
+                        {
+                          slot[i * n + j] = -1 - static_cast<int>(k);
+                          found           = true;
+                        }
+                  all = found;
+                }
+            }
+          if (all)
+            c.flags[cell] |= 4;
+          else
+            c.flags[cell] &= static_cast<unsigned char>(~4u);
+        }
+      MatRestoreRowIJ(diagonal,
+                      0,
+                      PETSC_FALSE,
+                      PETSC_FALSE,
+                      &n_rows,
+                      &ia,
+                      &ja,
+                      &done);
+      if (off)
+        MatRestoreRowIJ(off,
+                        0,
+                        PETSC_FALSE,
+                        PETSC_FALSE,
+                        &n_off_rows,
+                        &ib,
+                        &jb,
+                        &done_off);
+    }
+
+    /// The matrix's value arrays for direct adds, after tabulating the
+    /// slots if needed; none while the matrix was never assembled (its
+    /// sparsity not yet fixed).
+    template <typename Cache>
+    std::unique_ptr<MatrixValues>
+    direct_values(Mat m, Cache &c, const unsigned int n)
+    {
+      PetscBool assembled = PETSC_FALSE;
+      MatAssembled(m, &assembled);
+      if (!assembled)
+        return nullptr;
+      if (c.matrix_slots.empty())
+        build_matrix_slots(m, c, n);
+      return std::make_unique<MatrixValues>(m);
     }
 
     /// Whether one of the @p n rows is constrained.
@@ -454,10 +637,12 @@ namespace seepfail::fem
     CellIntegration<dim> ci(mapping, fe, static_cast<bool>(source_term));
     const unsigned int   n = ci.n, n_q = ci.n_q;
     std::fill(c.local_r.begin(), c.local_r.end(), 0.0);
+    std::unique_ptr<MatrixValues> values;
     if (with_jacobian)
       {
         matrix = 0;
         std::fill(c.local_load.begin(), c.local_load.end(), 0.0);
+        values = direct_values(matrix, c, n);
       }
     const auto local_index = [&c](const types::global_dof_index g) {
       return c.local_index(g);
@@ -593,7 +778,14 @@ namespace seepfail::fem
                   add_local(ci.bn.begin(), c.local_load);
                 }
               if (!any_constrained(constraints, cc.rows, n))
-                ci.add_matrix(matrix, cc.rows);
+                {
+                  if (values && (c.flags[cell_index] & 4))
+                    values->add(&c.matrix_slots[cell_index * n * n],
+                                A.data(),
+                                n * n);
+                  else
+                    ci.add_matrix(matrix, cc.rows);
+                }
               else
                 {
                   ci.copy_for_constraints(cc.rows);
@@ -605,6 +797,7 @@ namespace seepfail::fem
           ++cell_index;
         }
 
+    values.reset(); // before the matrix is assembled
     PETScWrappers::MPI::Vector r(owned, comm);
     add_local_sums(r, c.local_r, c.n_owned, c.ghost_rows);
     residual = r;
@@ -623,6 +816,7 @@ namespace seepfail::fem
       std::chrono::duration<double>(std::chrono::steady_clock::now() - started)
         .count();
     (with_jacobian ? assembly_seconds : residual_seconds) += seconds;
+    ++(with_jacobian ? n_assemblies : n_residuals);
   }
 
   template <int dim>
@@ -640,8 +834,9 @@ namespace seepfail::fem
     AssemblyCache       &c       = cache;
     CellIntegration<dim> ci(mapping, fe, static_cast<bool>(source_term));
     const unsigned int   n = ci.n, n_q = ci.n_q;
-    matrix = 0;
-    rhs    = 0;
+    matrix                               = 0;
+    rhs                                  = 0;
+    std::unique_ptr<MatrixValues> values = direct_values(matrix, c, n);
     std::fill(c.local_r.begin(), c.local_r.end(), 0.0); // (the rhs here)
     std::fill(c.local_load.begin(), c.local_load.end(), 0.0);
     const auto local_index = [&c](const types::global_dof_index g) {
@@ -731,7 +926,12 @@ namespace seepfail::fem
             }
           if (!any_constrained(constraints, cc.rows, n))
             {
-              ci.add_matrix(matrix, cc.rows);
+              if (values && (c.flags[cell_index] & 4))
+                values->add(&c.matrix_slots[cell_index * n * n],
+                            A.data(),
+                            n * n);
+              else
+                ci.add_matrix(matrix, cc.rows);
               add_local(b.begin(), c.local_r);
             }
           else
@@ -757,6 +957,7 @@ namespace seepfail::fem
                  local_rows.data(),
                  c.local_r.data(),
                  ADD_VALUES);
+    values.reset(); // before the matrix is assembled
     matrix.compress(VectorOperation::add);
     rhs.compress(VectorOperation::add);
     PETScWrappers::MPI::Vector load(owned, comm);
@@ -765,6 +966,7 @@ namespace seepfail::fem
     assembly_seconds +=
       std::chrono::duration<double>(std::chrono::steady_clock::now() - started)
         .count();
+    ++n_assemblies;
   }
 
   template void

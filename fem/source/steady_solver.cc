@@ -109,7 +109,7 @@ namespace seepfail::fem
     // taken at full length and tested there ("deferred"); only when it
     // fails are the halved steps evaluated, and the system assembled again
     // at the accepted point.  The iterates are those of testing at once;
-    // one residual evaluation per iteration is saved (box3d: residuals
+    // one residual evaluation per deferred step is saved (box3d: residuals
     // were a quarter of the run).
     bool         deferred    = false;
     double       norm_before = 0; // ||R|| where the deferred step started
@@ -243,11 +243,14 @@ namespace seepfail::fem
         // the tolerance; the error estimate |d_k| q / (1 - q) with the
         // contraction q = |d_k| / |d_{k-1}| holds once Newton converges fast
         // (q < 0.1; Deuflhard 2004, sec. 2.1), so one solve fewer is needed.
-        // Such a step is tested at once (it may be the last), others at the
-        // next assembly.
+        // Such a step is tested at once (it may be the last), and so is a
+        // clipped one (box3d, 105 456 cells: 25 of 27 clipped steps were
+        // halved, against 8 of 99 unclipped ones; a deferred test that
+        // fails costs a Jacobian assembly), others at the next assembly.
         const double q    = last_change > 0 ? full_change / last_change : 1.0;
         const double left = q < 0.1 ? full_change * q / (1 - q) : full_change;
-        if (full_change >= tolerance && left >= tolerance)
+        const bool   candidate = full_change < tolerance || left < tolerance;
+        if (!candidate && n_clipped == 0)
           {
             deferred = true;
             continue;
@@ -256,7 +259,7 @@ namespace seepfail::fem
         const unsigned int switches = line_search(residual_norm(dt), lambda);
         if (switches == lost)
           return false;
-        if (switches == 0 && lambda == 1)
+        if (candidate && switches == 0 && lambda == 1)
           return true;
       }
     return false;

@@ -247,6 +247,8 @@ namespace seepfail::fem
     /** @brief Wall time in the matrix assemblies (Picard and Newton) and
      *         in the residual assemblies [s] (this process). */
     double assembly_seconds = 0, residual_seconds = 0;
+    /** @brief How many matrix and residual assemblies there were. */
+    unsigned long n_assemblies = 0, n_residuals = 0;
     /** @brief Wall time of the AMG setups and of the Krylov solves [s]. */
     double
     amg_setup_seconds() const
@@ -431,8 +433,15 @@ namespace seepfail::fem
       std::vector<double>       lumped_weights; ///< int phi_i [m^3 or m^2]
       std::vector<unsigned int> soil_index;     ///< per cell
       /// per cell: bit 0 a DoF has a hanging-node constraint, bit 1 a face
-      /// carries a flux or rainfall boundary
-      std::vector<unsigned char>             flags;
+      /// carries a flux or rainfall boundary, bit 2 its matrix entries are
+      /// all in matrix_slots
+      std::vector<unsigned char> flags;
+      /// per cell and entry of its n x n matrix (row-major): where the
+      /// entry is in the values of the PETSc matrix's diagonal block (k >=
+      /// 0) or off-diagonal block (-1 - k); tabulated at the first assembly
+      /// of a matrix (its sparsity is then fixed), so that an unconstrained
+      /// cell adds its matrix without MatSetValues' search of each row
+      std::vector<int>                       matrix_slots;
       std::vector<std::vector<unsigned int>> soil_nodes; ///< local indices
       /// per soil and local node: theta(psi^n) and the psi^n it belongs to
       std::vector<std::vector<double>> theta_old, psi_old_seen;
