@@ -22,7 +22,9 @@
 // - the geometric part of the stiffness, S^q_ij = JxW_q K grad(phi_j) .
 //   grad(phi_i) at each Gauss point, is kept from the previous cell when
 //   FEValues finds the cell a translation of it (structured meshes), so the
-//   matrix is sum_q k_r(psi_q) S^q plus the slope terms;
+//   matrix is sum_q k_r(psi_q) S^q plus the slope terms; which cells are
+//   is tabulated with the rest (FEValues::reinit and its translation test
+//   were 3 % of a box3d run), and their FEValues are not reinitialised;
 // - a cell without constrained DoFs adds its whole matrix straight into
 //   the value arrays of the PETSc matrix's diagonal and off-diagonal
 //   blocks, at positions tabulated once per sparsity pattern (MatSetValues
@@ -560,6 +562,13 @@ namespace seepfail::fem
       for (unsigned int j = 0; j < n; ++j)
         c.shape_values.push_back(fe.shape_value(j, quadrature.point(q)));
 
+    // which cells FEValues finds translations of the cell before them in
+    // the assembly's order (their Gauss-point geometry is the kept one)
+    FEValues<dim> fg(mapping,
+                     fe,
+                     quadrature,
+                     update_gradients | update_JxW_values);
+
     c.soil_nodes.resize(soils.size());
     std::vector<std::vector<bool>> touched(
       soils.size(),
@@ -598,6 +607,9 @@ namespace seepfail::fem
                      parameters.boundaries[slot].type == "rainfall"))
                   flags |= 2;
               }
+          fg.reinit(cell);
+          if (fg.get_cell_similarity() == CellSimilarity::translation)
+            flags |= 8;
           c.flags.push_back(flags);
           fm.reinit(cell);
           std::vector<double> w(n, 0.0);
@@ -690,8 +702,11 @@ namespace seepfail::fem
           for (unsigned int j = 0; j < n; ++j)
             psi_c[j] = psi_a[cc.loc[j]];
           std::fill(b.begin(), b.end(), 0.0);
-          ci.fv.reinit(cell);
-          geometry.reinit(ci.fv);
+          if (!(c.flags[cell_index] & 8) || source_term)
+            {
+              ci.fv.reinit(cell);
+              geometry.reinit(ci.fv);
+            }
           if (with_jacobian)
             {
               std::fill(A.begin(), A.end(), 0.0);
@@ -884,8 +899,11 @@ namespace seepfail::fem
             psi_c[j] = psi_a[cc.loc[j]];
           std::fill(A.begin(), A.end(), 0.0);
           b = 0;
-          ci.fv.reinit(cell);
-          geometry.reinit(ci.fv);
+          if (!(c.flags[cell_index] & 8) || source_term)
+            {
+              ci.fv.reinit(cell);
+              geometry.reinit(ci.fv);
+            }
           geometry.prepare_stiffness(K);
           for (unsigned int q = 0; q < n_q; ++q)
             {

@@ -434,7 +434,8 @@ namespace seepfail::fem
       std::vector<unsigned int> soil_index;     ///< per cell
       /// per cell: bit 0 a DoF has a hanging-node constraint, bit 1 a face
       /// carries a flux or rainfall boundary, bit 2 its matrix entries are
-      /// all in matrix_slots
+      /// all in matrix_slots, bit 3 it is a translation of the cell before
+      /// it (the Gauss-point geometry of that cell holds)
       std::vector<unsigned char> flags;
       /// per cell and entry of its n x n matrix (row-major): where the
       /// entry is in the values of the PETSc matrix's diagonal block (k >=
