@@ -345,6 +345,40 @@ namespace seepfail::fem
       return std::make_unique<MatrixValues>(m);
     }
 
+    /// One Gauss point's Newton terms, A_ij += k_r S_ij + c g_i phi_j
+    /// (c = dk_r/dpsi JxW, g_i = grad phi_i . K grad(psi + z)), for
+    /// @p N DoFs known at compile time (Q1: 4 in 2D, 8 in 3D), so that the
+    /// compiler unrolls and vectorises the rows; the same arithmetic as
+    /// the general loop.
+    template <unsigned int N>
+    inline void
+    add_gauss_point_jacobian(double *__restrict A,
+                             const double *__restrict S,
+                             const double *__restrict phi,
+                             const double *__restrict g,
+                             const double kr,
+                             const double c)
+    {
+      for (unsigned int i = 0; i < N; ++i)
+        {
+          const double gd = c * g[i];
+          for (unsigned int j = 0; j < N; ++j)
+            A[i * N + j] += kr * S[i * N + j] + gd * phi[j];
+        }
+    }
+
+    /// A += k_r S for @p NN entries known at compile time (the Picard
+    /// matrix of a Q1 cell at a Gauss point).
+    template <unsigned int NN>
+    inline void
+    add_scaled(double *__restrict A,
+               const double *__restrict S,
+               const double kr)
+    {
+      for (unsigned int k = 0; k < NN; ++k)
+        A[k] += kr * S[k];
+    }
+
     /// Whether one of the @p n rows is constrained.
     bool
     any_constrained(const AffineConstraints<double> &constraints,
@@ -761,14 +795,30 @@ namespace seepfail::fem
                 {
                   // k_r S^q_ij + dk_r/dpsi JxW (grad phi_i . flux) phi_j
                   const double *S = geometry.stiffness(q);
-                  for (unsigned int i = 0; i < n; ++i)
-                    {
-                      const double  gi_fluxd = dkr * JxW * gi_flux[i];
-                      double       *Ai       = &A[i * n];
-                      const double *Si       = &S[i * n];
-                      for (unsigned int j = 0; j < n; ++j)
-                        Ai[j] += kr * Si[j] + gi_fluxd * phi[j];
-                    }
+                  const double  c = dkr * JxW;
+                  if (n == 4)
+                    add_gauss_point_jacobian<4>(A.data(),
+                                                S,
+                                                phi,
+                                                gi_flux.data(),
+                                                kr,
+                                                c);
+                  else if (n == 8)
+                    add_gauss_point_jacobian<8>(A.data(),
+                                                S,
+                                                phi,
+                                                gi_flux.data(),
+                                                kr,
+                                                c);
+                  else
+                    for (unsigned int i = 0; i < n; ++i)
+                      {
+                        const double  gi_fluxd = c * gi_flux[i];
+                        double       *Ai       = &A[i * n];
+                        const double *Si       = &S[i * n];
+                        for (unsigned int j = 0; j < n; ++j)
+                          Ai[j] += kr * Si[j] + gi_fluxd * phi[j];
+                      }
                 }
             }
           if (transient)
@@ -923,9 +973,14 @@ namespace seepfail::fem
                   for (unsigned int d = 0; d < dim; ++d)
                     gKz += g[d] * Kez[d];
                   b(i) += (-kr * gKz + src * phi[i]) * JxW;
-                  for (unsigned int j = 0; j < n; ++j)
-                    A[i * n + j] += kr * S[i * n + j];
                 }
+              if (n == 4)
+                add_scaled<16>(A.data(), S, kr);
+              else if (n == 8)
+                add_scaled<64>(A.data(), S, kr);
+              else
+                for (unsigned int k = 0; k < n * n; ++k)
+                  A[k] += kr * S[k];
             }
           const double *w       = cc.lumped_weights;
           const auto   &storage = c.storage[cc.soil];

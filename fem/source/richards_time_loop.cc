@@ -32,6 +32,12 @@ namespace seepfail::fem
       n.second.switches = 0;
     update_boundary_nodes(t_new, false);
     PETScWrappers::MPI::Vector previous(owned, comm);
+    int                        switchable = 0; // a node switches on R
+    for (const auto &[i, node] : nodes)
+      switchable |= node.kind == NodeKind::seepage ||
+                    node.kind == NodeKind::rainfall ||
+                    node.kind == NodeKind::reservoir;
+    switchable    = Utilities::MPI::max(switchable, comm);
     bool picard   = parameters.solver.transient_method != "newton";
     bool fallback = false; // Picard takes a step Newton lost
     if (!picard) // steady_solver.cc, with the storage term of this step
@@ -99,8 +105,17 @@ namespace seepfail::fem
         previous -= psi_owned;
         stats.last_change = previous.linfty_norm();
         psi               = psi_owned;
-        assemble_residual(dt);
-        const unsigned int switches = update_boundary_nodes(t_new, true);
+        // The Newton residual at the new iterate: what seepage-face,
+        // rainfall and reservoir nodes switch on, and the converged step's
+        // boundary inflow (record_boundary_inflow).  Without such nodes only
+        // an iterate that may be the last needs it (box3d, 13 182 cells:
+        // the residuals were 30 % of a Picard run).
+        const bool with_residual =
+          switchable || stats.last_change < parameters.solver.tolerance;
+        if (with_residual)
+          assemble_residual(dt);
+        const unsigned int switches =
+          update_boundary_nodes(t_new, with_residual);
         ++stats.nonlinear_iterations;
         if (verbose && Utilities::MPI::this_mpi_process(comm) == 0)
           std::cerr << "    it " << it << ": change " << stats.last_change
