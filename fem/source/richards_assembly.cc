@@ -230,6 +230,42 @@ namespace seepfail::fem
       PetscScalar    *diagonal = nullptr, *off = nullptr;
     };
 
+    /// The compressed row structure (row starts, local columns) of a
+    /// SeqAIJ matrix while it is held; none for a null matrix.
+    struct RowStructure
+    {
+      explicit RowStructure(Mat m)
+          : m(m)
+      {
+        if (!m)
+          return;
+        PetscBool done = PETSC_FALSE;
+        MatGetRowIJ(m, 0, PETSC_FALSE, PETSC_FALSE, &n_rows, &ia, &ja, &done);
+        AssertThrow(done,
+                    ExcMessage("PETSc gave no row structure of the matrix"));
+      }
+      ~RowStructure()
+      {
+        if (!m)
+          return;
+        PetscBool done;
+        MatRestoreRowIJ(m,
+                        0,
+                        PETSC_FALSE,
+                        PETSC_FALSE,
+                        &n_rows,
+                        &ia,
+                        &ja,
+                        &done);
+      }
+      RowStructure(const RowStructure &) = delete;
+      RowStructure                 &
+      operator=(const RowStructure &) = delete;
+      Mat             m;
+      PetscInt        n_rows = 0;
+      const PetscInt *ia = nullptr, *ja = nullptr;
+    };
+
     /// Tabulate, for each locally owned cell whose rows are all owned,
     /// where its matrix entries are in the value arrays of @p m's blocks
     /// (the sparsity of an assembled matrix is fixed); mark such cells by
@@ -241,34 +277,16 @@ namespace seepfail::fem
       Mat             diagonal, off;
       const PetscInt *columns;
       MatrixValues::split(m, diagonal, off, columns);
-      PetscInt r0, r1;
+      PetscInt r0, r1, c0, c1;
       MatGetOwnershipRange(m, &r0, &r1);
-      PetscInt        n_rows, n_off_rows;
-      const PetscInt *ia, *ja, *ib = nullptr, *jb = nullptr;
-      PetscBool       done, done_off = PETSC_TRUE;
-      MatGetRowIJ(diagonal,
-                  0,
-                  PETSC_FALSE,
-                  PETSC_FALSE,
-                  &n_rows,
-                  &ia,
-                  &ja,
-                  &done);
-      if (off)
-        MatGetRowIJ(off,
-                    0,
-                    PETSC_FALSE,
-                    PETSC_FALSE,
-                    &n_off_rows,
-                    &ib,
-                    &jb,
-                    &done_off);
-      AssertThrow(done && done_off,
-                  ExcMessage("PETSc gave no row structure of the matrix"));
-      AssertThrow(ia[n_rows] < std::numeric_limits<int>::max() &&
-                    (!off || ib[n_off_rows] < std::numeric_limits<int>::max()),
+      MatGetOwnershipRangeColumn(m, &c0, &c1);
+      const RowStructure d(diagonal);
+      const RowStructure o(off);
+      AssertThrow(d.ia[d.n_rows] < std::numeric_limits<int>::max() &&
+                    (!off || o.ia[o.n_rows] < std::numeric_limits<int>::max()),
                   ExcMessage("too many matrix entries on one process for "
                              "the assembly's slots"));
+      const PetscInt   *ia = d.ia, *ja = d.ja, *ib = o.ia, *jb = o.ja;
       const std::size_t n_cells = c.flags.size();
       c.matrix_slots.assign(n_cells * n * n, 0);
       for (std::size_t cell = 0; cell < n_cells; ++cell)
@@ -288,14 +306,15 @@ namespace seepfail::fem
                 {
                   const PetscInt col   = rows[j];
                   bool           found = false;
-                  if (col >= r0 && col < r1)
+                  const bool     local = col >= c0 && col < c1;
+                  if (local)
                     for (PetscInt k = ia[r]; k < ia[r + 1] && !found; ++k)
-                      if (ja[k] == col - r0)
+                      if (ja[k] == col - c0)
                         {
                           slot[i * n + j] = static_cast<int>(k);
                           found           = true;
                         }
-                  if (!(col >= r0 && col < r1) && off)
+                  if (!local && off)
                     for (PetscInt k = ib[r]; k < ib[r + 1] && !found; ++k)
                       if (columns[jb[k]] == col)
                         {
@@ -310,23 +329,6 @@ namespace seepfail::fem
           else
             c.flags[cell] &= static_cast<unsigned char>(~4u);
         }
-      MatRestoreRowIJ(diagonal,
-                      0,
-                      PETSC_FALSE,
-                      PETSC_FALSE,
-                      &n_rows,
-                      &ia,
-                      &ja,
-                      &done);
-      if (off)
-        MatRestoreRowIJ(off,
-                        0,
-                        PETSC_FALSE,
-                        PETSC_FALSE,
-                        &n_off_rows,
-                        &ib,
-                        &jb,
-                        &done_off);
     }
 
     /// The matrix's value arrays for direct adds, after tabulating the
