@@ -381,6 +381,25 @@ namespace seepfail::fem
         A[k] += kr * S[k];
     }
 
+    /// The matrix of an unconstrained cell (@p ci.A) into @p matrix: at its
+    /// tabulated slots where @p values holds the arrays and the cell has
+    /// them, else by MatSetValues.
+    template <typename Integration, typename Cache>
+    void
+    add_unconstrained(const Integration  &ci,
+                      Mat                 matrix,
+                      const MatrixValues *values,
+                      const Cache        &c,
+                      const unsigned int  cell_index,
+                      const PetscInt     *rows)
+    {
+      const unsigned int nn = ci.n * ci.n;
+      if (values && (c.flags[cell_index] & 4))
+        values->add(&c.matrix_slots[cell_index * nn], ci.A.data(), nn);
+      else
+        ci.add_matrix(matrix, rows);
+    }
+
     /// Whether one of the @p n rows is constrained.
     bool
     any_constrained(const AffineConstraints<double> &constraints,
@@ -846,12 +865,12 @@ namespace seepfail::fem
                 }
               if (!any_constrained(constraints, cc.rows, n))
                 {
-                  if (values && (c.flags[cell_index] & 4))
-                    values->add(&c.matrix_slots[cell_index * n * n],
-                                A.data(),
-                                n * n);
-                  else
-                    ci.add_matrix(matrix, cc.rows);
+                  add_unconstrained(ci,
+                                    matrix,
+                                    values.get(),
+                                    c,
+                                    cell_index,
+                                    cc.rows);
                 }
               else
                 {
@@ -1001,12 +1020,12 @@ namespace seepfail::fem
             }
           if (!any_constrained(constraints, cc.rows, n))
             {
-              if (values && (c.flags[cell_index] & 4))
-                values->add(&c.matrix_slots[cell_index * n * n],
-                            A.data(),
-                            n * n);
-              else
-                ci.add_matrix(matrix, cc.rows);
+              add_unconstrained(ci,
+                                matrix,
+                                values.get(),
+                                c,
+                                cell_index,
+                                cc.rows);
               add_local(b.begin(), c.local_r);
             }
           else
