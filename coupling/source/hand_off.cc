@@ -162,7 +162,8 @@ namespace seepfail::coupling
   ground_displacement(const fem::RichardsProblem<2> &problem,
                       const std::vector<MappedCell> &cells,
                       const sph::Box                &region,
-                      const double                   taper)
+                      const double                   taper,
+                      std::vector<bool>             *reached)
   {
     const auto &tria = problem.get_dof_handler().get_triangulation();
     std::vector<const MappedCell *> of_cell(tria.n_active_cells(), nullptr);
@@ -172,6 +173,8 @@ namespace seepfail::coupling
     std::vector<dealii::Tensor<1, 2>> u(tria.n_vertices());
     std::vector<unsigned int>         count(tria.n_vertices(), 0);
     std::vector<bool>                 fixed(tria.n_vertices(), false);
+    if (reached)
+      reached->assign(tria.n_vertices(), false);
     for (const auto &cell : tria.active_cell_iterators())
       {
         const MappedCell *m = of_cell[cell->active_cell_index()];
@@ -183,6 +186,8 @@ namespace seepfail::coupling
               {
                 u[k][0] += m->ux;
                 u[k][1] += m->uz;
+                if (reached)
+                  (*reached)[k] = true;
               }
           }
         for (const auto f : cell->face_indices())
@@ -226,6 +231,21 @@ namespace seepfail::coupling
         u[k] *= std::clamp(d / taper, 0.0, 1.0);
       }
     return u;
+  }
+
+  std::vector<dealii::Tensor<1, 2>>
+  mesh_move_step(const std::vector<dealii::Tensor<1, 2>> &target,
+                 const std::vector<dealii::Tensor<1, 2>> &moved,
+                 const std::vector<bool>                 &reached)
+  {
+    if (moved.size() != target.size() || reached.size() != target.size())
+      throw std::invalid_argument(
+        "mesh_move_step: one target, move and flag per vertex are needed");
+    std::vector<dealii::Tensor<1, 2>> step(target.size());
+    for (std::size_t k = 0; k < target.size(); ++k)
+      if (reached[k])
+        step[k] = target[k] - moved[k];
+    return step;
   }
 
   double

@@ -197,10 +197,10 @@ namespace seepfail::coupling
                       "that left the ground escape (coupling/"
                       "staged_analysis.h, map_gas_back); false: the field "
                       "keeps its gas through the holds");
-    // Off by default: on the loose sheet pile the moved mesh's kink at the
-    // region's edge (the move fades to zero over one cell) gave the FEM an
-    // outward flux across the next hand-off's upstream cut face near the
-    // ground, so that its region grew to the whole tank.
+    // Off by default (the holding case with bubbles and the dike are not
+    // checked with it); the sheet-pile cases set it.  The mesh takes the
+    // latest hand-off's ground (mesh_move_step), tapered towards the cut
+    // faces (ground_displacement).
     prm.declare_entry("Move mesh",
                       "false",
                       Bool(),
@@ -312,9 +312,10 @@ namespace seepfail::coupling
       double        upstream_level = 0, tailwater_level = 0;
       unsigned long steps     = 0;
       unsigned      exchanges = 0, failed_exchanges = 0; ///< two-way
-      double        max_mesh_move            = 0; ///< largest vertex move [m]
-      double        mesh_move_fraction       = 1; ///< smallest part applied
-      double        max_exchange_head_change = 0; ///< [m]
+      double        max_mesh_move =
+        0; ///< largest vertex displacement from the original mesh [m]
+      double mesh_move_fraction       = 1; ///< smallest part applied
+      double max_exchange_head_change = 0; ///< [m]
       /** Gas [mol per m]: the bubble field's over the region, the part the
        *  SPH's air particles carry, that of the particles that left the
        *  ground in the SPH, and the net change the mapping back gave the
@@ -540,6 +541,10 @@ namespace seepfail::coupling
                  "hand-offs: criterion, region, mass balance, SPH failure");
 
     std::vector<HandOffRecord> records;
+    // Staged / Move mesh: the vertices' displacement from the original
+    // mesh (the ground of the latest hand-off that mapped back).
+    std::vector<dealii::Tensor<1, 2>> mesh_moved(
+      problem.get_dof_handler().get_triangulation().n_vertices());
     double           last_standing = -std::numeric_limits<double>::infinity();
     double           last_standing_fs = std::numeric_limits<double>::infinity();
     double           sph_seconds      = 0;
@@ -647,9 +652,6 @@ namespace seepfail::coupling
                                                 R))
             seeded_porosity[m.cell] = m.porosity;
       };
-      // The mesh's move in this hand-off so far, per vertex.
-      std::vector<dealii::Tensor<1, 2>> moved(
-        problem.get_dof_handler().get_triangulation().n_vertices());
       auto map_back = [&](const sph::ParticleSet<2> &particles) {
         if (problem.conductivity_factor.empty())
           problem.conductivity_factor.assign(n_cells, 1.0);
@@ -661,22 +663,25 @@ namespace seepfail::coupling
                                             R);
         if (staged.move_mesh)
           {
-            auto   step = ground_displacement(problem, cells, R, staged.buffer);
+            // To the latest ground (mesh_move_step), from where the mesh
+            // is: the earlier hand-offs' and exchanges' moves are in it.
+            std::vector<bool> reached;
+            const auto        step = mesh_move_step(
+              ground_displacement(problem, cells, R, staged.buffer, &reached),
+              mesh_moved,
+              reached);
             double largest = 0;
-            for (std::size_t k = 0; k < step.size(); ++k)
-              {
-                step[k] -= moved[k];
-                largest = std::max(largest, step[k].norm());
-              }
+            for (const auto &u : step)
+              largest = std::max(largest, u.norm());
             if (largest > 0)
               {
                 const double fraction = problem.move_vertices(step);
                 for (std::size_t k = 0; k < step.size(); ++k)
-                  moved[k] += fraction * step[k];
+                  mesh_moved[k] += fraction * step[k];
                 rec.mesh_move_fraction =
                   std::min(rec.mesh_move_fraction, fraction);
               }
-            for (const auto &u : moved)
+            for (const auto &u : mesh_moved)
               rec.max_mesh_move = std::max(rec.max_mesh_move, u.norm());
           }
         for (const auto &m : cells)

@@ -860,6 +860,54 @@ TEST(StagedHandOff, MovesTheMeshWithTheGround)
   std::cout << cells.size() << " prism cells raised 2 mm: " << raised
             << " vertices moved (" << surface << " on the ground), smallest "
             << "area ratio " << smallest << "\n";
+
+  // A later hand-off seeds the original ground again and measures its
+  // particles' displacement from there: its mapping back puts the mesh at
+  // the original vertices plus its own displacement, not on top of the
+  // first one's.  The same 2 mm again moves nothing; 1 mm takes the prism
+  // down to 1 mm above its original place; a mapping that reaches no
+  // vertex moves none.
+  std::vector<dealii::Tensor<1, 2>> moved = u;
+  std::vector<bool>                 reached;
+  const auto                        again =
+    coupling::ground_displacement(tank.problem, cells, whole, 0.1, &reached);
+  const auto none = coupling::mesh_move_step(again, moved, reached);
+  for (const auto &s : none)
+    EXPECT_EQ(s.norm(), 0.0);
+  std::vector<coupling::MappedCell> half;
+  for (auto m : cells)
+    {
+      m.uz = 0.001;
+      half.push_back(m);
+    }
+  const auto target =
+    coupling::ground_displacement(tank.problem, half, whole, 0.1, &reached);
+  for (unsigned int k = 0; k < u.size(); ++k)
+    EXPECT_EQ(reached[k], n_in[k] > 0) << x0[k];
+  const auto step = coupling::mesh_move_step(target, moved, reached);
+  EXPECT_EQ(tank.problem.move_vertices(step), 1.0);
+  for (unsigned int k = 0; k < u.size(); ++k)
+    {
+      moved[k] += step[k];
+      if (n_all[k] > 0)
+        {
+          EXPECT_NEAR(tria.get_vertices()[k][1],
+                      x0[k][1] + target[k][1],
+                      1e-15);
+          EXPECT_NEAR(moved[k][1], target[k][1], 1e-15);
+          if (n_in[k] == n_all[k] && u[k][1] > 0)
+            {
+              EXPECT_NEAR(moved[k][1], 0.001, 1e-15) << x0[k];
+            }
+        }
+    }
+  // vertices no mapped cell reaches keep their move
+  std::vector<bool>                 not_reached(u.size(), false);
+  std::vector<dealii::Tensor<1, 2>> zero(u.size());
+  for (const auto &s : coupling::mesh_move_step(zero, moved, not_reached))
+    EXPECT_EQ(s.norm(), 0.0);
+  EXPECT_THROW(coupling::mesh_move_step(zero, moved, {}),
+               std::invalid_argument);
 }
 
 // The two-way exchange in a staged run: the loose case's first hand-off
@@ -957,9 +1005,16 @@ TEST(StagedSheetPile, FailsWithinTenPercentOfTheExperiment)
             << res.at("staged_sph_wall_s").get<double>() << " s of "
             << res.at("staged_wall_s").get<double>() << " s\n";
   EXPECT_NEAR(dH, 0.142, 0.10 * 0.142);
-  // Every hand-off before the failing one stood.
+  // Every hand-off before the failing one stood.  The case moves the mesh
+  // with the ground: each to the latest hold's ground (2.4-2.7 mm at most
+  // in the shipped case's run from 125 mm), not to the sum of the holds'
+  // moves, which grew by each hold's own settling.
   for (std::size_t k = 0; k + 1 < h.size(); ++k)
-    EXPECT_FALSE(h[k].at("sph_failed").get<bool>());
+    {
+      EXPECT_FALSE(h[k].at("sph_failed").get<bool>());
+      EXPECT_GT(h[k].at("max_mesh_move_m").get<double>(), 0.0);
+      EXPECT_LT(h[k].at("max_mesh_move_m").get<double>(), 4e-3);
+    }
   // Within 5 % of the full-domain SPH's failing head (issue target).
   EXPECT_LE(std::abs(dH / 0.150 - 1), 0.05);
 }

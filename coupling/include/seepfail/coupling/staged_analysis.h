@@ -278,13 +278,37 @@ namespace seepfail::coupling
    *        there the SPH's ground settles against its pressure layers
    *        (0.45 mm next to the loose case's upstream cut face), and the
    *        mesh outside stays.  Indexed by vertex index, for
-   *        fem::RichardsProblem::move_vertices.
+   *        fem::RichardsProblem::move_vertices.  The displacement is the
+   *        particles' from the hand-off's seeding, i.e. from the mesh's
+   *        original ground (each hand-off seeds that ground afresh).
+   * @param reached if given, set per vertex to whether a mapped cell has
+   *        it as a vertex (the others' zero means "not seen", not "at
+   *        rest"; see mesh_move_step)
    */
   std::vector<dealii::Tensor<1, 2>>
   ground_displacement(const fem::RichardsProblem<2> &problem,
                       const std::vector<MappedCell> &cells,
                       const sph::Box                &region,
-                      double                         taper);
+                      double                         taper,
+                      std::vector<bool>             *reached = nullptr);
+
+  /**
+   * @brief The vertex moves that bring the mesh from where it is to its
+   *        original place plus @p target (ground_displacement): per vertex
+   *        @p target less @p moved (the mesh's displacement from its
+   *        original vertices so far) where @p reached, zero elsewhere.
+   *        Every hand-off seeds the original ground afresh and its soil
+   *        particles' displacement is measured from it, so the mesh takes
+   *        the latest hand-off's ground, not the sum of all hand-offs'
+   *        (summed, each hold's own elastic settling of the seeded ground,
+   *        up to 2.5 mm next to the loose case's pile tip, was added again
+   *        at every hold, and after four holds the FEM's step on the
+   *        squeezed cells did not converge).
+   */
+  std::vector<dealii::Tensor<1, 2>>
+  mesh_move_step(const std::vector<dealii::Tensor<1, 2>> &target,
+                 const std::vector<dealii::Tensor<1, 2>> &moved,
+                 const std::vector<bool>                 &reached);
 
   /** One mesh cell's soil state mapped back from the particles. */
   struct MappedCell
