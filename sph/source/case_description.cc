@@ -119,6 +119,21 @@ namespace seepfail::sph
           if (!(b.times[k] > b.times[k - 1]))
             bad("Pressure boundaries", "times must increase");
       }
+    // The two treatments of the pore water's pressure saw-tooth are used
+    // one at a time: together they drift.  Measured on the saturated soil
+    // column of tests/sph/soil_column_test.cc (dp = 5 mm) at 0.1 s, mean
+    // p / (rho_w g d) - 1 of the pore water: filter every 20 steps -1.2 %,
+    // delta = 0.1 -0.6 %, both -7.2 % (-23 % with the filter every step),
+    // the effective stress 8 % above gamma' z.
+    if (c.numerics.pore_water_filter_interval > 0 &&
+        c.numerics.pore_water_density_diffusion > 0)
+      bad("Numerics/Pore water density diffusion",
+          std::to_string(c.numerics.pore_water_density_diffusion) +
+            " with 'Numerics/Pore water filter interval' = " +
+            std::to_string(c.numerics.pore_water_filter_interval) +
+            ": use one of the two (set the other to 0); together they "
+            "drift the pore pressure of a soil at rest (7 % low after 0.1 s "
+            "in a test column)");
     for (const auto &ph : c.phases)
       if (ph.is_soil())
         {

@@ -55,6 +55,13 @@ namespace seepfail::sph
   {
     if (phase_table.empty() || phase_table.size() >= no_phase)
       throw std::invalid_argument("SPH: need between 1 and 254 phases");
+    // One treatment of the pore water's saw-tooth at a time (validate() in
+    // case_description.cc: together they drift the pore pressure).
+    if (prm.pore_water_filter_interval > 0 &&
+        prm.pore_water_density_diffusion > 0)
+      throw std::invalid_argument(
+        "SPH: the pore water's filter (pore_water_filter_interval) and its "
+        "density diffusion (pore_water_density_diffusion) cannot both be on");
     for (const auto &ph : phase_table)
       {
         sound_speed.push_back(ph.sound_speed());

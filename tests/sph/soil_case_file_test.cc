@@ -439,4 +439,14 @@ TEST(SoilCaseFile, PoreWaterDensityDiffusionIsReadAndChecked)
   EXPECT_NE(m.find("bad_delta.prm"), std::string::npos) << m;
   EXPECT_NE(m.find("Pore water density diffusion"), std::string::npos) << m;
   EXPECT_NE(m.find("-0.1"), std::string::npos) << m;
+  // with the pore water's filter on too: refused, naming both entries
+  const auto both = error_of(write_case(
+    "both.prm",
+    column_case("",
+                numerics + "0.1\n    set Pore water filter interval = 20\n"
+                           "  end\n")));
+  EXPECT_NE(both.find("both.prm"), std::string::npos) << both;
+  EXPECT_NE(both.find("Pore water density diffusion"), std::string::npos)
+    << both;
+  EXPECT_NE(both.find("Pore water filter interval"), std::string::npos) << both;
 }

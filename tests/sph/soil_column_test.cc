@@ -29,7 +29,8 @@ namespace
   run_column(const bool   dry,
              const bool   zero_initial_stress,
              double       t_end,
-             unsigned int stress_filter_interval = 0)
+             unsigned int stress_filter_interval     = 0,
+             unsigned int pore_water_filter_interval = 0)
   {
     const double    L = 0.04, Hs = 0.1, Hw = 0.12, g = 9.81;
     CaseDescription c;
@@ -51,8 +52,9 @@ namespace
     if (zero_initial_stress)
       for (auto &sigma : ps.stress)
         sigma.setZero();
-    auto prm                   = solver_parameters<2>(c);
-    prm.stress_filter_interval = stress_filter_interval;
+    auto prm                       = solver_parameters<2>(c);
+    prm.stress_filter_interval     = stress_filter_interval;
+    prm.pore_water_filter_interval = pore_water_filter_interval;
     Solver<2> solver(prm, c.phases, ps);
     solver.advance_to(t_end);
 
@@ -172,4 +174,27 @@ TEST(SoilColumn,
 {
   const auto r = run_column(false, false, 0.1, 20);
   EXPECT_LT(r.worst_stress_error, 0.02);
+}
+
+// No creep, with the numerics of the shipped soil cases (apps/cases/sph_*
+// and staged_*: the soil's stress filter and the pore water's linear MLS
+// filter of rho/n, each every 20 steps): the saturated column over 1 s.
+// Measured (one run, 2 threads): mean |sigma'_v/(gamma' z) - 1| 0.57, 0.90,
+// 0.54, 0.40, 0.33 % at t = 0.1, 0.5, 0.75, 1, 1.5 s, worst particle 2.6,
+// 2.9, 2.4, 2.1, 2.4 % (the wall columns at the band's top and bottom
+// rows: at 17.5 mm depth 2 % of gamma' z is 3 Pa); mean soil velocity below
+// 4e-6 m/s, soil speeds at most 0.5 mm/s.  The pore water's mean of p /
+// (rho_w g d) - 1 is then -1.2, -1.6, -1.2, -0.9, -0.5 % (-0.8, -0.6 % at
+// 0.1, 0.5 s without its filter): the 1 % of the hydrostatic tank is missed
+// from about 0.1 to 0.9 s, hence not asserted.  Without the pore water's filter
+// (the columns above) the same column holds to about 0.75 s, then within
+// 0.05 s its wall columns 17-22 mm deep go 8-11 % off and the mean 1.3-2.7
+// % while the free water beside the walls speeds up from 1.5 to 5-7 mm/s.
+// The worst particle's 2 % is the disabled test above.
+TEST(SoilColumn, WithTheCaseFilesFiltersHoldsForOneSecond)
+{
+  const auto r = run_column(false, false, 1.0, 20, 20);
+  EXPECT_LT(r.mean_stress_error, 0.02);
+  EXPECT_LT(std::abs(r.mean_settling), 1e-4);
+  EXPECT_LT(r.max_soil_speed, 2e-3);
 }
