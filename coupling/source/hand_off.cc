@@ -79,28 +79,261 @@ namespace seepfail::coupling
      *  Move mesh: a heaved prism 1 mm above it shifted the lattice and the
      *  free-water levels of the next hand-off by 10-14 mm). */
     Bounds
-    mesh_bounds(const fem::RichardsProblem<2> &problem)
+    mesh_bounds(const fem::RichardsProblem<2>       &problem,
+                const std::vector<dealii::Point<2>> *original = nullptr)
     {
       const auto bb = dealii::GridTools::compute_bounding_box(
         problem.get_dof_handler().get_triangulation());
       const auto &post = problem.parameters.post;
-      return {bb.get_boundary_points().first[0],
-              bb.get_boundary_points().first[1],
-              bb.get_boundary_points().second[0],
-              post.prism ? post.ground_level
-                         : bb.get_boundary_points().second[1]};
+      Bounds      b{bb.get_boundary_points().first[0],
+               bb.get_boundary_points().first[1],
+               bb.get_boundary_points().second[0],
+               bb.get_boundary_points().second[1]};
+      // with the original vertices of a moved mesh: its original box
+      const auto &used =
+        problem.get_dof_handler().get_triangulation().get_used_vertices();
+      if (original && original->size() == used.size())
+        {
+          const double inf = std::numeric_limits<double>::infinity();
+          b                = {inf, inf, -inf, -inf};
+          for (std::size_t k = 0; k < used.size(); ++k)
+            if (used[k])
+              {
+                const auto &p = (*original)[k];
+                b.x0          = std::min(b.x0, p[0]);
+                b.z0          = std::min(b.z0, p[1]);
+                b.x1          = std::max(b.x1, p[0]);
+                b.z1          = std::max(b.z1, p[1]);
+              }
+        }
+      if (post.prism)
+        b.z1 = post.ground_level;
+      return b;
     }
 
-    /** psi [m] and grad h at @p x, z; throws naming @p what if outside. */
+    /**
+     * Where a point of the mesh's original geometry lies now, on a mesh
+     * moved with the ground (Staged / Move mesh): the point's bilinear
+     * coordinates in its cell with the original vertices, mapped with the
+     * cell's vertices as they are (the Q1 mapping of the FEM).  A hand-off
+     * seeds the original ground, so its particles take the FEM state of
+     * the material points they stand for.  Without original vertices (the
+     * mesh never moved) a point maps to itself.  Cells are found through
+     * buckets of their original bounding boxes.
+     */
+    class MovedMesh
+    {
+    public:
+      MovedMesh() = default; // the mesh as it is
+
+      MovedMesh(const dealii::DoFHandler<2>         &dh,
+                const std::vector<dealii::Point<2>> *original)
+      {
+        if (!original)
+          return;
+        const auto &tria = dh.get_triangulation();
+        if (original->size() != tria.n_vertices())
+          throw std::invalid_argument(
+            "staged hand-off: one original vertex per mesh vertex is needed");
+        for (const auto &cell : dh.active_cell_iterators())
+          {
+            Quad q;
+            for (unsigned int v = 0; v < 4; ++v)
+              {
+                q.then[v] = (*original)[cell->vertex_index(v)];
+                q.now[v]  = cell->vertex(v);
+              }
+            quads.push_back(q);
+            cells.push_back(cell);
+          }
+        lo = hi = quads.front().then[0];
+        for (const auto &q : quads)
+          for (const auto &p : q.then)
+            for (unsigned int d = 0; d < 2; ++d)
+              {
+                lo[d] = std::min(lo[d], p[d]);
+                hi[d] = std::max(hi[d], p[d]);
+              }
+        nb = std::max<std::size_t>(1,
+                                   std::size_t(
+                                     std::sqrt(double(quads.size()) / 4.0)));
+        buckets.assign(nb * nb, {});
+        for (std::size_t c = 0; c < quads.size(); ++c)
+          {
+            dealii::Point<2> a = quads[c].then[0], b = a;
+            for (const auto &p : quads[c].then)
+              for (unsigned int d = 0; d < 2; ++d)
+                {
+                  a[d] = std::min(a[d], p[d]);
+                  b[d] = std::max(b[d], p[d]);
+                }
+            const auto [i0, j0] = bucket(a);
+            const auto [i1, j1] = bucket(b);
+            for (std::size_t i = i0; i <= i1; ++i)
+              for (std::size_t j = j0; j <= j1; ++j)
+                buckets[i + nb * j].push_back(c);
+          }
+      }
+
+      /** Whether the mesh moved (points map to other points). */
+      bool
+      moved() const
+      {
+        return !quads.empty();
+      }
+
+      /** @p X of the original geometry now (@p x); false if @p X lies
+       *  outside the original mesh.  With @p cell and @p unit: the
+       *  (active) cell and the point in its reference cell (the bilinear
+       *  coordinates, those of MappingQ1). */
+      bool
+      locate(const dealii::Point<2>                      &X,
+             dealii::Point<2>                            &x,
+             dealii::DoFHandler<2>::active_cell_iterator *cell = nullptr,
+             dealii::Point<2>                            *unit = nullptr) const
+      {
+        x = X;
+        if (quads.empty())
+          return false;
+        for (unsigned int d = 0; d < 2; ++d)
+          if (X[d] < lo[d] - 1e-12 || X[d] > hi[d] + 1e-12)
+            return false;
+        const auto [i, j] = bucket(X);
+        for (const std::size_t c : buckets[i + nb * j])
+          {
+            double u, v;
+            if (!unit_point(quads[c].then, X, u, v))
+              continue;
+            const auto &p = quads[c].now;
+            x = dealii::Point<2>((1 - u) * (1 - v) * p[0] + u * (1 - v) * p[1] +
+                                 (1 - u) * v * p[2] + u * v * p[3]);
+            if (cell)
+              *cell = cells[c];
+            if (unit)
+              *unit = dealii::Point<2>(std::clamp(u, 0.0, 1.0),
+                                       std::clamp(v, 0.0, 1.0));
+            return true;
+          }
+        return false;
+      }
+
+      /** The lattice x0 + (i + 1/2) d, z0 + (j + 1/2) d over [x0, x1] x
+       *  [z0, z1] of the original geometry, each point with its cell and
+       *  reference-cell point as the mesh is now (for
+       *  evaluate_at_particles); position is the original point, volume
+       *  d^2 (the material's), in runs per cell. */
+      SeededParticles<2>
+      lattice(const double x0,
+              const double z0,
+              const double x1,
+              const double z1,
+              const double d) const
+      {
+        struct Site
+        {
+          unsigned int                                c;
+          dealii::Point<2>                            X, unit;
+          dealii::DoFHandler<2>::active_cell_iterator cell;
+        };
+        std::vector<Site> sites;
+        const long        ni = std::lround((x1 - x0) / d),
+                   nj        = std::lround((z1 - z0) / d);
+        for (long j = 0; j < nj; ++j)
+          for (long i = 0; i < ni; ++i)
+            {
+              Site             s;
+              dealii::Point<2> now;
+              s.X = dealii::Point<2>(x0 + (i + 0.5) * d, z0 + (j + 0.5) * d);
+              if (!locate(s.X, now, &s.cell, &s.unit))
+                continue;
+              s.c = s.cell->active_cell_index();
+              sites.push_back(s);
+            }
+        std::stable_sort(sites.begin(),
+                         sites.end(),
+                         [](const Site &a, const Site &b) {
+                           return a.c < b.c;
+                         });
+        SeededParticles<2> out;
+        for (const auto &s : sites)
+          {
+            out.position.push_back(s.X);
+            out.volume.push_back(d * d);
+            out.cell.push_back(s.cell);
+            out.unit_point.push_back(s.unit);
+          }
+        return out;
+      }
+
+    private:
+      struct Quad
+      {
+        std::array<dealii::Point<2>, 4> then, now; // deal.II vertex order
+      };
+      std::vector<Quad>                                        quads;
+      std::vector<dealii::DoFHandler<2>::active_cell_iterator> cells;
+      std::vector<std::vector<std::size_t>>                    buckets;
+      std::size_t                                              nb = 1;
+      dealii::Point<2>                                         lo, hi;
+
+      std::pair<std::size_t, std::size_t>
+      bucket(const dealii::Point<2> &p) const
+      {
+        const auto index = [&](const unsigned int d) {
+          const double s = (p[d] - lo[d]) / std::max(hi[d] - lo[d], 1e-300);
+          return std::min(nb - 1, std::size_t(std::max(0.0, s * nb)));
+        };
+        return {index(0), index(1)};
+      }
+
+      /** The bilinear coordinates (u, v) of @p X in the quadrilateral @p q
+       *  (Newton's method), true if they lie in [0, 1]^2. */
+      static bool
+      unit_point(const std::array<dealii::Point<2>, 4> &q,
+                 const dealii::Point<2>                &X,
+                 double                                &u,
+                 double                                &v)
+      {
+        u = v = 0.5;
+        for (int it = 0; it < 20; ++it)
+          {
+            const dealii::Tensor<1, 2> r =
+              (1 - u) * (1 - v) * q[0] + u * (1 - v) * q[1] +
+              (1 - u) * v * q[2] + u * v * q[3] - X;
+            const dealii::Tensor<1, 2> du =
+              (1 - v) * (q[1] - q[0]) + v * (q[3] - q[2]);
+            const dealii::Tensor<1, 2> dv =
+              (1 - u) * (q[2] - q[0]) + u * (q[3] - q[1]);
+            const double det = du[0] * dv[1] - du[1] * dv[0];
+            if (!(std::abs(det) > 0))
+              return false;
+            const double su = (r[0] * dv[1] - r[1] * dv[0]) / det;
+            const double sv = (du[0] * r[1] - du[1] * r[0]) / det;
+            u -= su;
+            v -= sv;
+            if (std::abs(su) + std::abs(sv) < 1e-13)
+              break;
+          }
+        const double tol = 1e-10;
+        return u >= -tol && u <= 1 + tol && v >= -tol && v <= 1 + tol;
+      }
+    };
+
+    /** psi [m] and grad h at the point (@p x, @p z) of the original
+     *  geometry (@p mesh); throws naming @p what if outside. */
     void
     fem_state(const fem::RichardsProblem<2> &problem,
+              const MovedMesh               &mesh,
               const double                   x,
               const double                   z,
               double                        &psi,
               dealii::Tensor<1, 2>          &grad_h,
               const char                    *what)
     {
-      if (!problem.evaluate(dealii::Point<2>(x, z), psi, grad_h))
+      dealii::Point<2> now(x, z);
+      const bool       inside =
+        !mesh.moved() || mesh.locate(dealii::Point<2>(x, z), now);
+      if (!inside || !problem.evaluate(now, psi, grad_h))
         {
           std::ostringstream s;
           s << "staged hand-off: the " << what << " point (" << x << ", " << z
@@ -138,7 +371,8 @@ namespace seepfail::coupling
           continue; // a free-water layer: p = 0 at its level
         double               psi;
         dealii::Tensor<1, 2> gh;
-        fem_state(problem, pt[0], pt[1], psi, gh, "cut face");
+        // (the cut faces' points: the move tapers to zero there)
+        fem_state(problem, MovedMesh(), pt[0], pt[1], psi, gh, "cut face");
         const auto  &b     = solver.parameters().pressure_boundaries.at(k);
         const double p_now = b.pressure_at(t);
         const double p_new = rw * g_earth * psi;
@@ -459,12 +693,13 @@ namespace seepfail::coupling
   }
 
   HandOffState
-  seed_hand_off(const fem::RichardsProblem<2> &problem,
-                const fem::SeepageParameters  &fem,
-                const sph::CaseDescription    &sph_case,
-                const StagedParameters        &staged,
-                const HandOffRegion           &region,
-                const HandOffGas              *gas)
+  seed_hand_off(const fem::RichardsProblem<2>       &problem,
+                const fem::SeepageParameters        &fem,
+                const sph::CaseDescription          &sph_case,
+                const StagedParameters              &staged,
+                const HandOffRegion                 &region,
+                const HandOffGas                    *gas,
+                const std::vector<dealii::Point<2>> *original_vertices)
   {
     if (sph_case.dim != 2)
       throw std::runtime_error("staged hand-off: the SPH must be 2D");
@@ -472,8 +707,20 @@ namespace seepfail::coupling
     auto        &c  = s.description;
     c               = sph_case;
     const double dp = c.dp;
-    const Bounds m  = mesh_bounds(problem);
+    const Bounds m  = mesh_bounds(problem, original_vertices);
     const double zg = m.z1; // the ground surface (flat inside the region)
+    // The region is seeded on the original ground; with a moved mesh each
+    // seeded point takes the FEM state where its material point is now.
+    const MovedMesh moved(problem.get_dof_handler(), original_vertices);
+    const auto      evaluate_at = [&](const double          x,
+                                 const double          z,
+                                 double               &psi_,
+                                 dealii::Tensor<1, 2> &grad_) {
+      dealii::Point<2> now(x, z);
+      if (moved.moved() && !moved.locate(dealii::Point<2>(x, z), now))
+        return false; // outside the original mesh
+      return problem.evaluate(now, psi_, grad_);
+    };
 
     // Region on the SPH lattice: x from the sheet pile (or the region's
     // left edge), z from the ground down, so that the pile's wall box and
@@ -553,10 +800,8 @@ namespace seepfail::coupling
           continue;
         double               psi, psi_above;
         dealii::Tensor<1, 2> gh;
-        if (!problem.evaluate(dealii::Point<2>(xc, zg - 0.5 * dp), psi, gh) ||
-            problem.evaluate(dealii::Point<2>(xc, zg + 0.5 * dp),
-                             psi_above,
-                             gh))
+        if (!evaluate_at(xc, zg - 0.5 * dp, psi, gh) ||
+            evaluate_at(xc, zg + 0.5 * dp, psi_above, gh))
           throw std::runtime_error(
             "staged hand-off: the ground surface in the region " +
             box_text(x0, z0, x1, zg) +
@@ -569,7 +814,7 @@ namespace seepfail::coupling
         // cuts is filled in part, evenly spread along the ground
         // (FillRegion::level_top), so that the mean level is the head.
         double psi_s;
-        if (!problem.evaluate(dealii::Point<2>(xc, zg - 1e-6 * dp), psi_s, gh))
+        if (!evaluate_at(xc, zg - 1e-6 * dp, psi_s, gh))
           psi_s = psi - 0.5 * dp;    // hydrostatic from half a row down
         const double h = psi_s + zg; // total head at the surface
         if (h > zg + 0.25 * dp)
@@ -684,7 +929,7 @@ namespace seepfail::coupling
                            const char     *what) {
       double               psi;
       dealii::Tensor<1, 2> gh;
-      fem_state(problem, xs, zs, psi, gh, what);
+      fem_state(problem, moved, xs, zs, psi, gh, what);
       sph::PressureBoundaryDescription b;
       b.box             = box;
       b.reference_level = zs;
@@ -834,11 +1079,14 @@ namespace seepfail::coupling
             "has no gas phase (subsection SPH / Air)");
         a_site.assign(nx * nz, 0.0);
         excess_site.assign(nx * nz, 0.0);
-        const auto sites = seed_lattice<2>(problem.get_mapping(),
-                                           dh,
-                                           meets_region,
-                                           dp,
-                                           dealii::Point<2>(x0, z0));
+        // (on a moved mesh the lattice of the original ground)
+        const auto sites = moved.moved()
+                             ? moved.lattice(x0, z0, x1, zg, dp)
+                             : seed_lattice<2>(problem.get_mapping(),
+                                               dh,
+                                               meets_region,
+                                               dp,
+                                               dealii::Point<2>(x0, z0));
         for (std::size_t q = 0; q < sites.size(); ++q)
           {
             const long L = site_of(sites.position[q][0], sites.position[q][1]);
@@ -962,7 +1210,7 @@ namespace seepfail::coupling
           }
         double               psi;
         dealii::Tensor<1, 2> gh;
-        fem_state(problem, x, z, psi, gh, "particle");
+        fem_state(problem, moved, x, z, psi, gh, "particle");
         const double u = staged.initial_pore_pressure == "fem"
                            ? rw * g_earth * std::max(psi, 0.0)
                            : rw * g_earth * (zg + water_depth[col] - z);
@@ -1010,13 +1258,16 @@ namespace seepfail::coupling
         else if (ps.phase[i] == air_phase)
           ms.gas_particles += ps.m[i] / ps.rho[i] * ps.porosity[i];
       }
-    const double sub      = dp / 8;
-    const auto   fine     = seed_lattice<2>(problem.get_mapping(),
-                                      dh,
-                                      meets_region,
-                                      sub,
-                                      dealii::Point<2>(x0, z0));
-    const auto   psi_fine = evaluate_at_particles<2>(problem.get_mapping(),
+    const double sub = dp / 8;
+    // (on a moved mesh the sub-lattice of the original ground: the
+    // material the particles stand for)
+    const auto fine     = moved.moved() ? moved.lattice(x0, z0, x1, zg, sub)
+                                        : seed_lattice<2>(problem.get_mapping(),
+                                                      dh,
+                                                      meets_region,
+                                                      sub,
+                                                      dealii::Point<2>(x0, z0));
+    const auto psi_fine = evaluate_at_particles<2>(problem.get_mapping(),
                                                    dh,
                                                    problem.solution(),
                                                    fine);

@@ -197,10 +197,11 @@ namespace seepfail::coupling
                       "that left the ground escape (coupling/"
                       "staged_analysis.h, map_gas_back); false: the field "
                       "keeps its gas through the holds");
-    // Off by default (the holding case with bubbles and the dike are not
-    // checked with it); the sheet-pile cases set it.  The mesh takes the
-    // latest hand-off's ground (mesh_move_step), tapered towards the cut
-    // faces (ground_displacement).
+    // Off by default: the shipped cases' failure heads were measured
+    // without it (with it the loose sheet pile fails at the same head, the
+    // dense one at its marginal 150 mm hold instead of 170 mm; README:
+    // Moving the mesh).  The mesh takes the latest hand-off's ground
+    // (mesh_move_step), tapered towards the cut faces (ground_displacement).
     prm.declare_entry("Move mesh",
                       "false",
                       Bool(),
@@ -545,6 +546,8 @@ namespace seepfail::coupling
     // mesh (the ground of the latest hand-off that mapped back).
     std::vector<dealii::Tensor<1, 2>> mesh_moved(
       problem.get_dof_handler().get_triangulation().n_vertices());
+    const std::vector<dealii::Point<2>> original_vertices =
+      problem.get_dof_handler().get_triangulation().get_vertices();
     double           last_standing = -std::numeric_limits<double>::infinity();
     double           last_standing_fs = std::numeric_limits<double>::infinity();
     double           sph_seconds      = 0;
@@ -602,8 +605,15 @@ namespace seepfail::coupling
       std::ostringstream stem;
       stem << "handoff_" << std::setw(2) << std::setfill('0')
            << records.size() + 1;
-      auto state = seed_hand_off(problem, fem, sph_case, staged, region, &gas);
-      rec.mass   = state.mass;
+      auto state =
+        seed_hand_off(problem,
+                      fem,
+                      sph_case,
+                      staged,
+                      region,
+                      &gas,
+                      staged.move_mesh ? &original_vertices : nullptr);
+      rec.mass            = state.mass;
       rec.particles       = state.particles.size();
       rec.segments        = state.n_pressure_segments;
       rec.upstream_level  = state.upstream_level;

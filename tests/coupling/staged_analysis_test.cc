@@ -218,6 +218,87 @@ TEST(StagedHandOff, SeedsTheRegionWithItsMassTheFemPorePressureAndHeads)
   EXPECT_GE(checked, 10u);
 }
 
+// A hand-off on a mesh moved with the ground (Staged / Move mesh) seeds the
+// original ground, each particle with the FEM state where its material
+// point is now.  The ground beside the pile (x in [0.02, 0.1] m, down to
+// 60 mm) raised by 6 mm, more than dp/2 = 5 mm: the flat-ground check on
+// the moved mesh would find the heaved ground above the lattice's top row
+// and refuse the region; with the original vertices it passes, and a pore
+// particle inside the block (whose cells all rose by 6 mm) carries rho_w g
+// psi at its lattice point + 6 mm.
+TEST(StagedHandOff, SeedsTheOriginalGroundOfAMovedMesh)
+{
+  const auto              c = staged_case();
+  SteadyTank              tank(c, 0.13);
+  const auto              staged = any_face_fem_start(c);
+  coupling::HandOffRegion r;
+  ASSERT_TRUE(
+    coupling::find_hand_off_region(tank.problem, tank.p, staged, 0.93, r));
+  const auto &tria = tank.problem.get_dof_handler().get_triangulation();
+  const std::vector<dealii::Point<2>> original = tria.get_vertices();
+  std::vector<coupling::MappedCell>   cells;
+  for (const auto &cell : tria.active_cell_iterators())
+    if (cell->center()[0] > 0.02 && cell->center()[0] < 0.1 &&
+        cell->center()[1] > -0.06)
+      {
+        coupling::MappedCell m;
+        m.cell = cell->active_cell_index();
+        m.uz   = 0.006;
+        cells.push_back(m);
+      }
+  const sph::Box whole{{-0.4, -0.3, 0}, {0.4, 0.2, 0}};
+  ASSERT_EQ(tank.problem.move_vertices(
+              coupling::ground_displacement(tank.problem, cells, whole, 0.1)),
+            1.0);
+  // the heaved ground now reaches above the flat ground + dp/2
+  double               psi;
+  dealii::Tensor<1, 2> g;
+  ASSERT_TRUE(tank.problem.evaluate(dealii::Point<2>(0.06, 0.0055), psi, g));
+  EXPECT_THROW(
+    coupling::seed_hand_off(tank.problem, tank.p, c.sph(), staged, r),
+    std::runtime_error);
+  const auto s = coupling::seed_hand_off(tank.problem,
+                                         tank.p,
+                                         c.sph(),
+                                         staged,
+                                         r,
+                                         nullptr,
+                                         &original);
+  EXPECT_NEAR(s.mass.soil_error(), 0.0, 1e-9);
+  const auto &ps      = s.particles;
+  double      worst   = 0;
+  unsigned    checked = 0;
+  for (std::size_t i = 0; i < ps.size(); ++i)
+    if (ps.kind[i] == sph::ParticleKind::fluid && ps.phase[i] == 0 &&
+        ps.x[i][0] > 0.035 && ps.x[i][0] < 0.085 && ps.x[i][1] > -0.045 &&
+        ps.x[i][1] < -0.015)
+      {
+        ASSERT_TRUE(tank.problem.evaluate(dealii::Point<2>(ps.x[i][0],
+                                                           ps.x[i][1] + 0.006),
+                                          psi,
+                                          g));
+        worst = std::max(worst, std::abs(ps.p[i] - 1000 * 9.81 * psi));
+        ++checked;
+      }
+  EXPECT_GT(checked, 3u);
+  EXPECT_LT(worst, 1e-6);
+  EXPECT_LT(std::abs(s.mass.water_error()), 0.01);
+  std::cout << "moved ground: " << checked << " pore particles checked, "
+            << "worst |p - rho_w g psi| " << worst << " Pa, soil mass error "
+            << s.mass.soil_error() << ", water " << s.mass.water_error()
+            << "\n";
+  // a size mismatch of the original vertices is refused
+  const std::vector<dealii::Point<2>> short_list(3);
+  EXPECT_THROW(coupling::seed_hand_off(tank.problem,
+                                       tank.p,
+                                       c.sph(),
+                                       staged,
+                                       r,
+                                       nullptr,
+                                       &short_list),
+               std::invalid_argument);
+}
+
 // Particles -> mesh on the seeded state: the region's particles as they are
 // handed off mapped straight back.  The soil's porosity is uniform (Shepard's
 // normalised sum returns a constant exactly), its displacement zero, and its
@@ -972,15 +1053,20 @@ TEST(StagedSheetPile, FailsWithinTenPercentOfTheExperiment)
 {
   // The shipped case, its first hand-offs left out for the test's time:
   // hand-offs from FS 0.9 (135 mm) on, not 1 (125 mm; 125 and 130 mm stand
-  // as 135 does, see the case's header).
+  // as 135 does, see the case's header); the mesh moved with the ground
+  // (the shipped case's heads, README: Moving the mesh).
   const auto     c   = staged_case([](std::string t) {
     t = std::regex_replace(t,
                            std::regex("set Write snapshots = true"),
                            "set Write snapshots = false");
+    t = std::regex_replace(t,
+                           std::regex("set Buffer                  = 0.1"),
+                           "set Buffer = 0.1\n  set Move mesh = true");
     return std::regex_replace(t,
                               std::regex("set Safety factor threshold = 1"),
                               "set Safety factor threshold = 0.9");
   });
+  ASSERT_TRUE(c.staged().move_mesh);
   const fs::path dir = scratch("run");
   RunDirectory   run(dir, "staged", "test");
   coupling::run_case(c, run, MPI_COMM_SELF);
@@ -1005,10 +1091,10 @@ TEST(StagedSheetPile, FailsWithinTenPercentOfTheExperiment)
             << res.at("staged_sph_wall_s").get<double>() << " s of "
             << res.at("staged_wall_s").get<double>() << " s\n";
   EXPECT_NEAR(dH, 0.142, 0.10 * 0.142);
-  // Every hand-off before the failing one stood.  The case moves the mesh
-  // with the ground: each to the latest hold's ground (2.4-2.7 mm at most
-  // in the shipped case's run from 125 mm), not to the sum of the holds'
-  // moves, which grew by each hold's own settling.
+  // Every hand-off before the failing one stood.  The mesh moves with the
+  // ground: each time to the latest hold's ground (2.4-2.7 mm at most in
+  // the case's run from 125 mm), not to the sum of the holds' moves, which
+  // grew by each hold's own settling.
   for (std::size_t k = 0; k + 1 < h.size(); ++k)
     {
       EXPECT_FALSE(h[k].at("sph_failed").get<bool>());

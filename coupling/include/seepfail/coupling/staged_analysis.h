@@ -253,15 +253,23 @@ namespace seepfail::coupling
    * n0 + a and the grain mass 1 - n0 - a, and the geostatic stress the
    * buoyant weight with the gas, ((1 - n0 - a)(G_s - 1) - a) gamma_w.
    * @param sph the case file's SPH entries (phases, numerics, dp)
+   * @param original_vertices with a mesh moved with the ground (Staged /
+   *        Move mesh), its vertices before the first move: the region is
+   *        seeded on the original ground, and each seeded point takes the
+   *        FEM state at the place its material point has moved to (the
+   *        same bilinear coordinates in its cell); the ground's flatness
+   *        is checked on the original mesh
    * @throws std::runtime_error if the region cannot be seeded
    */
   HandOffState
-  seed_hand_off(const fem::RichardsProblem<2> &problem,
-                const fem::SeepageParameters  &fem,
-                const sph::CaseDescription    &sph,
-                const StagedParameters        &staged,
-                const HandOffRegion           &region,
-                const HandOffGas              *gas = nullptr);
+  seed_hand_off(
+    const fem::RichardsProblem<2>       &problem,
+    const fem::SeepageParameters        &fem,
+    const sph::CaseDescription          &sph,
+    const StagedParameters              &staged,
+    const HandOffRegion                 &region,
+    const HandOffGas                    *gas               = nullptr,
+    const std::vector<dealii::Point<2>> *original_vertices = nullptr);
 
   struct MappedCell;
 
