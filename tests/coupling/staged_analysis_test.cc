@@ -593,6 +593,57 @@ TEST(StagedHandOff, SeedsTheBubbleFieldsGasAsAirParticles)
             << "\n";
 }
 
+// The seeding of the original ground (a moved mesh's) on a mesh that did
+// not move is the seeding of the mesh as it is: the same particles, phases,
+// pressures and densities (the gas lattice of the bubble field's zone
+// included) and the same masses, computed through the original geometry's
+// lattices instead of the cells'.
+TEST(StagedHandOff, OriginalGroundOfAnUnmovedMeshSeedsAsTheMesh)
+{
+  const auto              c = staged_case();
+  SteadyTank              tank(c, 0.13);
+  const auto              staged = any_face_fem_start(c);
+  const auto             &dh     = tank.problem.get_dof_handler();
+  const auto              gas    = zone_gas(dh, 0.05, 150.0, 2.0);
+  coupling::HandOffRegion r;
+  ASSERT_TRUE(coupling::find_hand_off_region(tank.problem,
+                                             tank.p,
+                                             staged,
+                                             0.93,
+                                             r,
+                                             &gas));
+  const std::vector<dealii::Point<2>> original =
+    dh.get_triangulation().get_vertices();
+  const auto a =
+    coupling::seed_hand_off(tank.problem, tank.p, c.sph(), staged, r, &gas);
+  const auto b = coupling::seed_hand_off(tank.problem,
+                                         tank.p,
+                                         c.sph(),
+                                         staged,
+                                         r,
+                                         &gas,
+                                         &original);
+  ASSERT_EQ(a.particles.size(), b.particles.size());
+  unsigned n_gas = 0;
+  for (std::size_t i = 0; i < a.particles.size(); ++i)
+    {
+      ASSERT_EQ(a.particles.phase[i], b.particles.phase[i]) << i;
+      EXPECT_NEAR(a.particles.p[i], b.particles.p[i], 1e-9) << i;
+      EXPECT_NEAR(a.particles.rho[i], b.particles.rho[i], 1e-9) << i;
+      EXPECT_NEAR(a.particles.porosity[i], b.particles.porosity[i], 1e-12);
+      n_gas += a.air_phase >= 0 && a.particles.phase[i] == a.air_phase;
+    }
+  EXPECT_GT(n_gas, 0u);
+  const auto near = [](const double x, const double y) {
+    return std::abs(x - y) <= 1e-10 * std::max(1.0, std::abs(x));
+  };
+  EXPECT_TRUE(near(a.mass.soil_mesh, b.mass.soil_mesh));
+  EXPECT_TRUE(near(a.mass.pore_water_mesh, b.mass.pore_water_mesh));
+  EXPECT_TRUE(near(a.mass.gas_mesh, b.mass.gas_mesh));
+  EXPECT_TRUE(near(a.mass.gas_moles_mesh, b.mass.gas_moles_mesh));
+  EXPECT_TRUE(near(a.mass.wall_volume, b.mass.wall_volume));
+}
+
 // Particles -> mesh for the gas (map_gas_back): the bubble field's gas
 // moves with the SPH's air particles relative to the soil.  The zone's gas
 // as above, 2 mol/m^3 (about a = 0.05 at 1 atm and 20 degC, a p / (R T)).
@@ -1055,7 +1106,7 @@ TEST(StagedSheetPile, FailsWithinTenPercentOfTheExperiment)
   // hand-offs from FS 0.9 (135 mm) on, not 1 (125 mm; 125 and 130 mm stand
   // as 135 does, see the case's header); the mesh moved with the ground
   // (the shipped case's heads, README: Moving the mesh).
-  const auto     c   = staged_case([](std::string t) {
+  const auto c = staged_case([](std::string t) {
     t = std::regex_replace(t,
                            std::regex("set Write snapshots = true"),
                            "set Write snapshots = false");
