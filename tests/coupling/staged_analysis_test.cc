@@ -114,6 +114,34 @@ namespace
       coupling::find_hand_off_region(tank.problem, tank.p, staged, 0.93, r));
     s = coupling::seed_hand_off(tank.problem, tank.p, c.sph(), staged, r);
   }
+
+  /** The largest |p - rho_w g psi| over the water particles (phase 0) at
+   *  (x, z) that @p select accepts, psi the FEM's at (x, z + @p lift);
+   *  @p count gets how many were compared (a point outside the mesh is a
+   *  failure). */
+  double
+  worst_pore_pressure_error(
+    SteadyTank                                            &tank,
+    const sph::ParticleSet<2>                             &ps,
+    const std::function<bool(const double, const double)> &select,
+    const double                                           lift,
+    std::size_t                                           &count)
+  {
+    double worst = 0;
+    count        = 0;
+    for (std::size_t i = 0; i < ps.size(); ++i)
+      if (ps.kind[i] == sph::ParticleKind::fluid && ps.phase[i] == 0 &&
+          select(ps.x[i][0], ps.x[i][1]))
+        {
+          double                 psi;
+          dealii::Tensor<1, 2>   g;
+          const dealii::Point<2> at(ps.x[i][0], ps.x[i][1] + lift);
+          EXPECT_TRUE(tank.problem.evaluate(at, psi, g)) << at;
+          worst = std::max(worst, std::abs(ps.p[i] - 1000 * 9.81 * psi));
+          ++count;
+        }
+    return worst;
+  }
 } // namespace
 
 TEST(StagedHandOff, KozenyCarmanRatio)
@@ -178,22 +206,13 @@ TEST(StagedHandOff, SeedsTheRegionWithItsMassTheFemPorePressureAndHeads)
   EXPECT_NEAR(s.upstream_level, 0.16, 1e-9);
   EXPECT_NEAR(s.tailwater_level, 0.03, 1e-9);
   // Pore water at rho_w g psi of the FEM, particle by particle.
-  const auto &ps     = s.particles;
-  double      worst  = 0;
-  std::size_t n_pore = 0;
-  for (std::size_t i = 0; i < ps.size(); ++i)
-    if (ps.kind[i] == sph::ParticleKind::fluid && ps.phase[i] == 0 &&
-        ps.x[i][1] < 0)
-      {
-        double               psi;
-        dealii::Tensor<1, 2> g;
-        ASSERT_TRUE(
-          tank.problem.evaluate(dealii::Point<2>(ps.x[i][0], ps.x[i][1]),
-                                psi,
-                                g));
-        worst = std::max(worst, std::abs(ps.p[i] - 1000 * 9.81 * psi));
-        ++n_pore;
-      }
+  std::size_t  n_pore = 0;
+  const double worst  = worst_pore_pressure_error(
+    tank,
+    s.particles,
+    [](const double, const double z) { return z < 0; },
+    0.0,
+    n_pore);
   EXPECT_GT(n_pore, 300u);
   EXPECT_LT(worst, 1e-6);
   // Each cut-face segment carries the FEM head at its centre:
@@ -265,21 +284,15 @@ TEST(StagedHandOff, SeedsTheOriginalGroundOfAMovedMesh)
                                          nullptr,
                                          &original);
   EXPECT_NEAR(s.mass.soil_error(), 0.0, 1e-9);
-  const auto &ps      = s.particles;
-  double      worst   = 0;
-  unsigned    checked = 0;
-  for (std::size_t i = 0; i < ps.size(); ++i)
-    if (ps.kind[i] == sph::ParticleKind::fluid && ps.phase[i] == 0 &&
-        ps.x[i][0] > 0.035 && ps.x[i][0] < 0.085 && ps.x[i][1] > -0.045 &&
-        ps.x[i][1] < -0.015)
-      {
-        ASSERT_TRUE(tank.problem.evaluate(dealii::Point<2>(ps.x[i][0],
-                                                           ps.x[i][1] + 0.006),
-                                          psi,
-                                          g));
-        worst = std::max(worst, std::abs(ps.p[i] - 1000 * 9.81 * psi));
-        ++checked;
-      }
+  std::size_t  checked = 0;
+  const double worst   = worst_pore_pressure_error(
+    tank,
+    s.particles,
+    [](const double x, const double z) {
+      return x > 0.035 && x < 0.085 && z > -0.045 && z < -0.015;
+    },
+    0.006,
+    checked);
   EXPECT_GT(checked, 3u);
   EXPECT_LT(worst, 1e-6);
   EXPECT_LT(std::abs(s.mass.water_error()), 0.01);
