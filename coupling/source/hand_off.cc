@@ -320,7 +320,22 @@ namespace seepfail::coupling
     };
 
     /** psi [m] and grad h at the point (@p x, @p z) of the original
-     *  geometry (@p mesh); throws naming @p what if outside. */
+     *  geometry (@p mesh); false if it lies outside the mesh. */
+    bool
+    evaluate_original(const fem::RichardsProblem<2> &problem,
+                      const MovedMesh               &mesh,
+                      const double                   x,
+                      const double                   z,
+                      double                        &psi,
+                      dealii::Tensor<1, 2>          &grad_h)
+    {
+      dealii::Point<2> now(x, z);
+      if (mesh.moved() && !mesh.locate(dealii::Point<2>(x, z), now))
+        return false; // outside the original mesh
+      return problem.evaluate(now, psi, grad_h);
+    }
+
+    /** The same; throws naming @p what if outside. */
     void
     fem_state(const fem::RichardsProblem<2> &problem,
               const MovedMesh               &mesh,
@@ -330,10 +345,7 @@ namespace seepfail::coupling
               dealii::Tensor<1, 2>          &grad_h,
               const char                    *what)
     {
-      dealii::Point<2> now(x, z);
-      const bool       inside =
-        !mesh.moved() || mesh.locate(dealii::Point<2>(x, z), now);
-      if (!inside || !problem.evaluate(now, psi, grad_h))
+      if (!evaluate_original(problem, mesh, x, z, psi, grad_h))
         {
           std::ostringstream s;
           s << "staged hand-off: the " << what << " point (" << x << ", " << z
@@ -712,15 +724,6 @@ namespace seepfail::coupling
     // The region is seeded on the original ground; with a moved mesh each
     // seeded point takes the FEM state where its material point is now.
     const MovedMesh moved(problem.get_dof_handler(), original_vertices);
-    const auto      evaluate_at = [&](const double          x,
-                                 const double          z,
-                                 double               &psi_,
-                                 dealii::Tensor<1, 2> &grad_) {
-      dealii::Point<2> now(x, z);
-      if (moved.moved() && !moved.locate(dealii::Point<2>(x, z), now))
-        return false; // outside the original mesh
-      return problem.evaluate(now, psi_, grad_);
-    };
 
     // Region on the SPH lattice: x from the sheet pile (or the region's
     // left edge), z from the ground down, so that the pile's wall box and
@@ -800,8 +803,8 @@ namespace seepfail::coupling
           continue;
         double               psi, psi_above;
         dealii::Tensor<1, 2> gh;
-        if (!evaluate_at(xc, zg - 0.5 * dp, psi, gh) ||
-            evaluate_at(xc, zg + 0.5 * dp, psi_above, gh))
+        if (!evaluate_original(problem, moved, xc, zg - 0.5 * dp, psi, gh) ||
+            evaluate_original(problem, moved, xc, zg + 0.5 * dp, psi_above, gh))
           throw std::runtime_error(
             "staged hand-off: the ground surface in the region " +
             box_text(x0, z0, x1, zg) +
@@ -814,7 +817,7 @@ namespace seepfail::coupling
         // cuts is filled in part, evenly spread along the ground
         // (FillRegion::level_top), so that the mean level is the head.
         double psi_s;
-        if (!evaluate_at(xc, zg - 1e-6 * dp, psi_s, gh))
+        if (!evaluate_original(problem, moved, xc, zg - 1e-6 * dp, psi_s, gh))
           psi_s = psi - 0.5 * dp;    // hydrostatic from half a row down
         const double h = psi_s + zg; // total head at the surface
         if (h > zg + 0.25 * dp)

@@ -313,8 +313,8 @@ namespace seepfail::coupling
       double        upstream_level = 0, tailwater_level = 0;
       unsigned long steps     = 0;
       unsigned      exchanges = 0, failed_exchanges = 0; ///< two-way
-      double        max_mesh_move =
-        0; ///< largest vertex displacement from the original mesh [m]
+      /// largest vertex displacement from the original mesh [m]
+      double max_mesh_move            = 0;
       double mesh_move_fraction       = 1; ///< smallest part applied
       double max_exchange_head_change = 0; ///< [m]
       /** Gas [mol per m]: the bubble field's over the region, the part the
