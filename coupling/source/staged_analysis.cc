@@ -207,9 +207,12 @@ namespace seepfail::coupling
                       Bool(),
                       "Move the FEM mesh with the ground the SPH deformed, "
                       "at each mapping back (exchanges and the end of a "
-                      "hold): vertices by the mean displacement of their "
-                      "cells, the walls, the pile and the floor fixed, the "
-                      "ground surface free");
+                      "hold): vertices to their original place plus the "
+                      "latest hold's mean displacement of their cells "
+                      "(tapered to zero towards a cut face), the walls, the "
+                      "pile and the floor fixed, the ground surface free; a "
+                      "later hand-off seeds the original ground with the "
+                      "FEM state of where its material points are now");
     prm.declare_entry("Cut faces",
                       "inflow only",
                       Selection("inflow only|any"),
