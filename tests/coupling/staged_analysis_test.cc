@@ -508,6 +508,22 @@ namespace
         }
     return gas;
   }
+
+  /** The region the criterion picks on @p tank at a prism FS of 0.93 with
+   *  the bubble field's gas @p gas (its cells' FS lowered by the gas). */
+  void
+  region_with_gas(SteadyTank                       &tank,
+                  const coupling::StagedParameters &staged,
+                  const coupling::HandOffGas       &gas,
+                  coupling::HandOffRegion          &r)
+  {
+    ASSERT_TRUE(coupling::find_hand_off_region(tank.problem,
+                                               tank.p,
+                                               staged,
+                                               0.93,
+                                               r,
+                                               &gas));
+  }
 } // namespace
 
 TEST(StagedHandOff, SeedsTheBubbleFieldsGasAsAirParticles)
@@ -619,12 +635,7 @@ TEST(StagedHandOff, OriginalGroundOfAnUnmovedMeshSeedsAsTheMesh)
   const auto             &dh     = tank.problem.get_dof_handler();
   const auto              gas    = zone_gas(dh, 0.05, 150.0, 2.0);
   coupling::HandOffRegion r;
-  ASSERT_TRUE(coupling::find_hand_off_region(tank.problem,
-                                             tank.p,
-                                             staged,
-                                             0.93,
-                                             r,
-                                             &gas));
+  ASSERT_NO_FATAL_FAILURE(region_with_gas(tank, staged, gas, r));
   const std::vector<dealii::Point<2>> original =
     dh.get_triangulation().get_vertices();
   const auto a =
@@ -675,12 +686,7 @@ TEST(StagedHandOff, MapsTheAirParticlesMovesBackToTheBubbleField)
   const double            moles  = 2.0;
   const auto              gas    = zone_gas(dh, 0.05, 150.0, moles);
   coupling::HandOffRegion r;
-  ASSERT_TRUE(coupling::find_hand_off_region(tank.problem,
-                                             tank.p,
-                                             staged,
-                                             0.93,
-                                             r,
-                                             &gas));
+  ASSERT_NO_FATAL_FAILURE(region_with_gas(tank, staged, gas, r));
   const auto s =
     coupling::seed_hand_off(tank.problem, tank.p, c.sph(), staged, r, &gas);
   ASSERT_GE(s.air_phase, 0);
