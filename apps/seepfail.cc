@@ -510,7 +510,7 @@ main(int argc, char **argv)
   bench->add_flag("--old-amg",
                   fem_options.old_amg,
                   "fem tank: the earlier AMG settings (Falgout, classical, "
-                  "rebuilt every solve)");
+                  "symmetric smoothing, rebuilt every solve)");
   bench->add_flag("--nested",
                   fem_options.nested,
                   "fem tank: nested iteration (solve level 0, refine all "

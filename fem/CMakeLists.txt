@@ -10,3 +10,10 @@ target_link_libraries(seepfail_fem PUBLIC seepfail_common seepfail_dealii MPI::M
 seepfail_target_options(seepfail_fem)
 seepfail_precompile_headers(seepfail_fem ${SEEPFAIL_PCH_DEALII_HEADERS} ${SEEPFAIL_PCH_STD_HEADERS})
 seepfail_install_library(seepfail_fem ${CMAKE_CURRENT_SOURCE_DIR}/include)
+# The vectorised van Genuchten-Mualem k_r (van_genuchten_batch.cc): SIMD
+# clones of exp/log/log1p/expm1 from glibc's libmvec; its own flags, hence
+# no precompiled header.
+set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/source/van_genuchten_batch.cc
+  PROPERTIES SKIP_PRECOMPILE_HEADERS ON
+  COMPILE_OPTIONS "-fopenmp-simd;-fno-math-errno;-fno-trapping-math;$<$<AND:$<BOOL:${SEEPFAIL_NATIVE}>,$<NOT:$<CONFIG:Debug>>>:-march=native>")
+target_link_libraries(seepfail_fem PUBLIC m)

@@ -79,6 +79,24 @@ namespace seepfail::fem
                    std::to_string(settings.aggressive_levels));
         set_option("pc_hypre_boomeramg_P_max",
                    std::to_string(settings.max_interp_entries));
+        // forward Gauss-Seidel down, backward up: the V-cycle stays
+        // symmetric (for CG) at half the smoothing work of symmetric
+        // sweeps both ways (box3d, 105 456 cells: Krylov 12.2 -> 9.5 s,
+        // 878 -> 1016 iterations; sheet-pile tank level 3: the Poisson
+        // solve's Krylov 0.147 -> 0.108 s, the Newton solve's 1.51 -> 1.11 s)
+        if (settings.smoother == "forward-backward")
+          {
+            set_option("pc_hypre_boomeramg_relax_type_down", "SOR/Jacobi");
+            set_option("pc_hypre_boomeramg_relax_type_up",
+                       "backward-SOR/Jacobi");
+          }
+        else
+          {
+            set_option("pc_hypre_boomeramg_relax_type_down",
+                       "symmetric-SOR/Jacobi");
+            set_option("pc_hypre_boomeramg_relax_type_up",
+                       "symmetric-SOR/Jacobi");
+          }
         check(KSPSetFromOptions(ksp), "KSPSetFromOptions");
         must_rebuild = true;
       }

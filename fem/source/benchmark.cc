@@ -82,6 +82,7 @@ namespace seepfail::fem
           p.solver.amg.interpolation      = "classical";
           p.solver.amg.max_interp_entries = 0;
           p.solver.amg.reuse              = false;
+          p.solver.amg.smoother           = "symmetric";
         }
       if (!nonlinear)
         p.solver.amg.reuse = false; // every Poisson solve from scratch

@@ -28,6 +28,26 @@ namespace seepfail::fem
   }
 
   void
+  HydraulicModel::relative_conductivities(const double      *psi,
+                                          double            *kr,
+                                          double            *dkr,
+                                          const unsigned int count) const
+  {
+    for (unsigned int q = 0; q < count; ++q)
+      relative_conductivity_and_slope(psi[q], kr[q], dkr[q]);
+  }
+
+  void
+  HydraulicModel::effective_saturations(const double      *psi,
+                                        double            *se,
+                                        double            *dse,
+                                        const unsigned int count) const
+  {
+    for (unsigned int q = 0; q < count; ++q)
+      effective_saturation_and_slope(psi[q], se[q], dse[q]);
+  }
+
+  void
   HydraulicModel::effective_saturation_and_slope(double  psi,
                                                  double &se,
                                                  double &dse) const
@@ -47,9 +67,9 @@ namespace seepfail::fem
   double
   VanGenuchtenMualem::effective_saturation(double psi) const
   {
-    if (psi >= 0)
-      return 1.0;
-    return std::pow(1.0 + std::pow(alpha * -psi, n), -m);
+    double se, dse;
+    effective_saturations(&psi, &se, &dse, 1);
+    return se;
   }
 
   double
@@ -58,51 +78,6 @@ namespace seepfail::fem
     double kr, dkr;
     relative_conductivity_and_slope(psi, kr, dkr);
     return kr;
-  }
-
-  void
-  VanGenuchtenMualem::relative_conductivity_and_slope(double  psi,
-                                                      double &kr,
-                                                      double &dkr) const
-  {
-    if (psi >= 0)
-      {
-        kr  = 1.0;
-        dkr = 0.0;
-        return;
-      }
-    // y = (alpha |psi|)^n, S_e = (1 + y)^-m, S_e^{1/m} = 1/(1 + y), so
-    // 1 - S_e^{1/m} = y/(1 + y) exactly: log(1 - S_e^{1/m}) = log y -
-    // log1p(y), and T = 1 - (1 - S_e^{1/m})^m by expm1, so that neither
-    // dry soil (T tiny) nor nearly saturated soil (y tiny) loses digits.
-    const double log_y   = n * std::log(alpha * -psi);
-    const double y       = std::exp(log_y);
-    const double log_1py = std::log1p(y);
-    const double T       = -std::expm1(m * (log_y - log_1py));
-    kr                   = std::exp(-m * L * log_1py) * T * T;
-    if (!(kr > min_relative_conductivity))
-      {
-        kr  = min_relative_conductivity;
-        dkr = 0.0;
-        return;
-      }
-    dkr = kr * n * m * (-L * y - 2 * (1 - T) / T) / (psi * (1 + y));
-  }
-
-  void
-  VanGenuchtenMualem::effective_saturation_and_slope(double  psi,
-                                                     double &se,
-                                                     double &dse) const
-  {
-    if (psi >= 0)
-      {
-        se  = 1.0;
-        dse = 0.0;
-        return;
-      }
-    const double y = std::pow(alpha * -psi, n);
-    se             = std::pow(1.0 + y, -m);
-    dse            = -m * n * se * y / (psi * (1 + y));
   }
 
   BrooksCorey::BrooksCorey(double air_entry_head, double lambda)

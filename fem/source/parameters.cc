@@ -481,6 +481,14 @@ namespace seepfail::fem
                       Integer(0, 20),
                       "Largest number of interpolation entries per row "
                       "(P_max; 0: no truncation) [-].");
+    prm.declare_entry("AMG smoother",
+                      "forward-backward",
+                      Selection("forward-backward|symmetric"),
+                      "hypre BoomerAMG smoother: hybrid Gauss-Seidel forward "
+                      "before the coarse-grid correction and backward after "
+                      "it (a symmetric V-cycle, one matrix pass per sweep), "
+                      "or symmetric sweeps both ways (PETSc's default, two "
+                      "passes per sweep).");
     prm.declare_entry("AMG reuse",
                       "true",
                       Bool(),
@@ -681,7 +689,8 @@ namespace seepfail::fem
     solver.amg.aggressive_levels = prm.get_integer("AMG aggressive levels");
     solver.amg.max_interp_entries =
       prm.get_integer("AMG interpolation entries");
-    solver.amg.reuse = prm.get_bool("AMG reuse");
+    solver.amg.reuse    = prm.get_bool("AMG reuse");
+    solver.amg.smoother = prm.get("AMG smoother");
     prm.leave_subsection();
 
     refinement.parse_parameters(prm);

@@ -347,6 +347,52 @@ namespace seepfail::fem
       return std::make_unique<MatrixValues>(m);
     }
 
+    /// One Gauss point's flux terms for @p N DoFs known at compile time:
+    /// grad psi = sum_j psi_j grad phi_j, the flux K grad(psi + z) / k_r,
+    /// g_i = grad phi_i . K grad(psi + z) into @p g_flux, and the residual
+    /// b_i += (k_r g_i - src phi_i) JxW.  The sums are held in registers
+    /// (the general loop's grad_q[d] += ... went through memory, a
+    /// store-to-load chain that was a quarter of the 3D assembly's time);
+    /// the same arithmetic, in the same order.
+    template <int dim, unsigned int N>
+    inline void
+    add_gauss_point_flux(const double *__restrict grads, // N x dim at q
+                         const double *__restrict psi_c,
+                         const double *__restrict phi,
+                         const double *__restrict K, // dim x dim, row-major
+                         const double kr,
+                         const double src,
+                         const double JxW,
+                         double *__restrict g_flux,
+                         double *__restrict b)
+    {
+      double grad_q[dim] = {};
+#pragma GCC unroll 8
+      for (unsigned int j = 0; j < N; ++j)
+#pragma GCC unroll 3
+        for (int d = 0; d < dim; ++d)
+          grad_q[d] += psi_c[j] * grads[j * dim + d];
+      double flux[dim];
+#pragma GCC unroll 3
+      for (int d = 0; d < dim; ++d)
+        {
+          flux[d] = K[d * dim + dim - 1];
+#pragma GCC unroll 3
+          for (int e = 0; e < dim; ++e)
+            flux[d] += K[d * dim + e] * grad_q[e];
+        }
+#pragma GCC unroll 8
+      for (unsigned int i = 0; i < N; ++i)
+        {
+          double v = 0;
+#pragma GCC unroll 3
+          for (int d = 0; d < dim; ++d)
+            v += grads[i * dim + d] * flux[d];
+          g_flux[i] = v;
+          b[i] += (kr * v - src * phi[i]) * JxW;
+        }
+    }
+
     /// One Gauss point's Newton terms, A_ij += k_r S_ij + c g_i phi_j
     /// (c = dk_r/dpsi JxW, g_i = grad phi_i . K grad(psi + z)), for
     /// @p N DoFs known at compile time (Q1: 4 in 2D, 8 in 3D), so that the
@@ -718,19 +764,32 @@ namespace seepfail::fem
     const double     *psi_a = psi_values.data, *psi_n = psi_old_values.data;
 
     // nodal storage terms (theta(psi^n) only when psi^n changed)
+    std::vector<double> node_psi, node_se, node_dse;
     if (transient)
       for (unsigned int k = 0; k < soils.size(); ++k)
         {
-          const Soil  &s  = soils[k];
-          const double Ss = s.specific_storage;
-          for (const unsigned int l : c.soil_nodes[k])
+          const Soil  &s     = soils[k];
+          const double Ss    = s.specific_storage;
+          const auto  &nodes = c.soil_nodes[k];
+          // S_e and dS_e/dpsi at all the soil's nodes in one call
+          // (vectorised for van Genuchten)
+          node_psi.resize(nodes.size());
+          node_se.resize(nodes.size());
+          node_dse.resize(nodes.size());
+          for (std::size_t r = 0; r < nodes.size(); ++r)
+            node_psi[r] = psi_a[nodes[r]];
+          s.model->effective_saturations(node_psi.data(),
+                                         node_se.data(),
+                                         node_dse.data(),
+                                         nodes.size());
+          for (std::size_t r = 0; r < nodes.size(); ++r)
             {
-              const double th_n = old_water_content(c, k, l, s, psi_n[l]);
-              double       th, C = 0;
-              if (with_jacobian)
-                s.water_content_and_capacity(psi_a[l], th, C);
-              else
-                th = s.water_content(psi_a[l]);
+              const unsigned int l    = nodes[r];
+              const double       th_n = old_water_content(c, k, l, s, psi_n[l]);
+              const double       th =
+                s.theta_r + (s.theta_s - s.theta_r) * node_se[r];
+              const double C =
+                with_jacobian ? (s.theta_s - s.theta_r) * node_dse[r] : 0.0;
               const double Sw       = th / s.theta_s;
               const double dpsi     = psi_a[l] - psi_n[l];
               c.storage[k][l]       = th - th_n + Ss * Sw * dpsi;
@@ -739,6 +798,7 @@ namespace seepfail::fem
         }
 
     std::vector<double>  b(n), gi_flux(n);
+    std::vector<double>  psi_at_q(n_q), kr_at_q(n_q), dkr_at_q(n_q);
     const double         beta = capillary_scale;
     std::vector<double> &A = ci.A, &psi_c = ci.psi_c;
     CellGeometry<dim>   &geometry = ci.geometry;
@@ -767,50 +827,72 @@ namespace seepfail::fem
               std::fill(A.begin(), A.end(), 0.0);
               geometry.prepare_stiffness(K);
             }
+          // k_r and dk_r/dpsi at all quadrature points in one call
+          // (closed form for van Genuchten, vectorised; else a backward
+          // difference)
           for (unsigned int q = 0; q < n_q; ++q)
             {
-              const double *phi         = &c.shape_values[q * n];
-              double        psi_q       = 0;
-              double        grad_q[dim] = {};
+              const double *phi = &c.shape_values[q * n];
+              double        v   = 0;
               for (unsigned int j = 0; j < n; ++j)
-                {
-                  psi_q += phi[j] * psi_c[j];
-                  const double *g = geometry.grad(q, j);
-                  for (unsigned int d = 0; d < dim; ++d)
-                    grad_q[d] += psi_c[j] * g[d];
-                }
-              // (closed form for van Genuchten, else a backward difference)
-              double kr = 1.0, dkr = 0.0;
-              if (!saturated)
-                {
-                  if (with_jacobian)
-                    {
-                      s.model->relative_conductivity_and_slope(beta * psi_q,
-                                                               kr,
-                                                               dkr);
-                      dkr *= beta;
-                    }
-                  else
-                    kr = s.relative_conductivity(beta * psi_q);
-                }
-              double flux[dim]; // K grad(psi + z) = q / k_r
-              for (unsigned int d = 0; d < dim; ++d)
-                {
-                  flux[d] = K[d][dim - 1];
-                  for (unsigned int e = 0; e < dim; ++e)
-                    flux[d] += K[d][e] * grad_q[e];
-                }
-              const double src =
+                v += phi[j] * psi_c[j];
+              psi_at_q[q] = beta * v;
+            }
+          if (!saturated)
+            s.model->relative_conductivities(psi_at_q.data(),
+                                             kr_at_q.data(),
+                                             dkr_at_q.data(),
+                                             n_q);
+          double K_flat[dim * dim];
+          for (unsigned int d = 0; d < dim; ++d)
+            for (unsigned int e = 0; e < dim; ++e)
+              K_flat[d * dim + e] = K[d][e];
+          for (unsigned int q = 0; q < n_q; ++q)
+            {
+              const double *phi = &c.shape_values[q * n];
+              const double  kr  = saturated ? 1.0 : kr_at_q[q];
+              const double  dkr = saturated ? 0.0 : beta * dkr_at_q[q];
+              const double  src =
                 source_term ? source_term(ci.fv.quadrature_point(q)) : 0.0;
               const double JxW = geometry.jxw(q);
-              for (unsigned int i = 0; i < n; ++i)
+              // g_i = grad phi_i . K grad(psi + z), with K grad(psi + z) =
+              // q / k_r, and the residual's flux term
+              if (n == GeometryInfo<dim>::vertices_per_cell)
+                add_gauss_point_flux<dim, GeometryInfo<dim>::vertices_per_cell>(
+                  geometry.grad(q, 0),
+                  psi_c.data(),
+                  phi,
+                  K_flat,
+                  kr,
+                  src,
+                  JxW,
+                  gi_flux.data(),
+                  b.data());
+              else
                 {
-                  const double *g = geometry.grad(q, i);
-                  double        v = 0;
+                  double grad_q[dim] = {};
+                  for (unsigned int j = 0; j < n; ++j)
+                    {
+                      const double *g = geometry.grad(q, j);
+                      for (unsigned int d = 0; d < dim; ++d)
+                        grad_q[d] += psi_c[j] * g[d];
+                    }
+                  double flux[dim];
                   for (unsigned int d = 0; d < dim; ++d)
-                    v += g[d] * flux[d];
-                  gi_flux[i] = v;
-                  b[i] += (kr * v - src * phi[i]) * JxW;
+                    {
+                      flux[d] = K[d][dim - 1];
+                      for (unsigned int e = 0; e < dim; ++e)
+                        flux[d] += K[d][e] * grad_q[e];
+                    }
+                  for (unsigned int i = 0; i < n; ++i)
+                    {
+                      const double *g = geometry.grad(q, i);
+                      double        v = 0;
+                      for (unsigned int d = 0; d < dim; ++d)
+                        v += g[d] * flux[d];
+                      gi_flux[i] = v;
+                      b[i] += (kr * v - src * phi[i]) * JxW;
+                    }
                 }
               if (with_jacobian)
                 {
@@ -949,6 +1031,7 @@ namespace seepfail::fem
       }
 
     Vector<double>       b(n);
+    std::vector<double>  psi_at_q(n_q), kr_at_q(n_q), dkr_at_q(n_q);
     std::vector<double> &A = ci.A, &psi_c = ci.psi_c;
     CellGeometry<dim>   &geometry = ci.geometry;
     Tensor<1, dim>       ez;
@@ -978,12 +1061,21 @@ namespace seepfail::fem
           geometry.prepare_stiffness(K);
           for (unsigned int q = 0; q < n_q; ++q)
             {
-              const double *phi   = &c.shape_values[q * n];
-              double        psi_q = 0;
+              const double *phi = &c.shape_values[q * n];
+              double        v   = 0;
               for (unsigned int j = 0; j < n; ++j)
-                psi_q += phi[j] * psi_c[j];
-              const double kr = s.relative_conductivity(psi_q);
-              const double src =
+                v += phi[j] * psi_c[j];
+              psi_at_q[q] = v;
+            }
+          s.model->relative_conductivities(psi_at_q.data(),
+                                           kr_at_q.data(),
+                                           dkr_at_q.data(),
+                                           n_q);
+          for (unsigned int q = 0; q < n_q; ++q)
+            {
+              const double *phi = &c.shape_values[q * n];
+              const double  kr  = kr_at_q[q];
+              const double  src =
                 source_term ? source_term(ci.fv.quadrature_point(q)) : 0.0;
               const double  JxW = geometry.jxw(q);
               const double *S   = geometry.stiffness(q);

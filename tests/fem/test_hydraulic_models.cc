@@ -3,7 +3,11 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <iostream>
+#include <utility>
+#include <vector>
 
 using namespace seepfail::fem;
 
@@ -105,4 +109,79 @@ TEST(Soil, MoistureCapacityMatchesAnalyticDerivative)
   // seed P1 eq. 2.5.1 with Toyoura sand G_s = 2.65, e = 0.65
   s.void_ratio = 0.65;
   EXPECT_NEAR(s.critical_gradient(), 1.65 / 1.65, 1e-15);
+}
+
+// The vectorised k_r, dk_r/dpsi, S_e and dS_e/dpsi (van_genuchten_batch.cc)
+// against the closed forms evaluated in long double (van Genuchten 1980,
+// eqs. 3 and 8; the slopes differentiated by hand, hydraulic_models.h),
+// from psi = -1e-8 m to -10 m, for the box3d soil (alpha = 3.3 1/m, n =
+// 4.1) and a fine one (alpha = 1 1/m, n = 1.5), with 13 heads per call so
+// that both the vector body and the remainder are exercised, and the
+// one-head functions (glibc's scalar exp/log, against its vector ones in
+// the batch: a few ulp apart) within 1e-13 of the batch.  The earlier scalar
+// form, 1 - T for (y/(1+y))^m, was off by up to 100 % in dk_r/dpsi at psi =
+// -1e-8 m and 2.4e-9 in k_r (dry); measured here: within 7e-14 relative.
+TEST(VanGenuchtenMualem, VectorisedClosedFormsMatchLongDouble)
+{
+  for (const auto &[alpha, n] : {std::pair{3.3, 4.1}, std::pair{1.0, 1.5}})
+    {
+      const VanGenuchtenMualem vg(alpha, n);
+      const long double        m = 1.0L - 1.0L / n, L = 0.5L;
+      std::vector<double>      psi;
+      for (double e = -8; e <= 1.0001; e += 0.05)
+        psi.push_back(-std::pow(10.0, e));
+      psi.push_back(0.0);
+      psi.push_back(0.3);
+      double worst = 0;
+      for (std::size_t start = 0; start < psi.size(); start += 13)
+        {
+          const unsigned int count =
+            std::min<std::size_t>(13, psi.size() - start);
+          std::vector<double> kr(count), dkr(count), se(count), dse(count);
+          vg.relative_conductivities(&psi[start], kr.data(), dkr.data(), count);
+          vg.effective_saturations(&psi[start], se.data(), dse.data(), count);
+          for (unsigned int q = 0; q < count; ++q)
+            {
+              const double p = psi[start + q];
+              double       k1, d1, s1, ds1;
+              vg.relative_conductivity_and_slope(p, k1, d1);
+              vg.effective_saturation_and_slope(p, s1, ds1);
+              EXPECT_NEAR(k1, kr[q], 1e-13 * kr[q]) << p;
+              EXPECT_NEAR(d1, dkr[q], 1e-13 * std::abs(dkr[q])) << p;
+              EXPECT_NEAR(s1, se[q], 1e-13 * se[q]) << p;
+              EXPECT_NEAR(ds1, dse[q], 1e-13 * std::abs(dse[q])) << p;
+              if (p >= 0)
+                {
+                  EXPECT_EQ(kr[q], 1.0);
+                  EXPECT_EQ(dkr[q], 0.0);
+                  EXPECT_EQ(se[q], 1.0);
+                  EXPECT_EQ(dse[q], 0.0);
+                  continue;
+                }
+              const long double y  = std::pow((long double)alpha * -p, n);
+              const long double S  = std::pow(1.0L + y, -m);
+              const long double E  = std::pow(y / (1.0L + y), m);
+              const long double T  = -std::expm1(m * std::log(y / (1.0L + y)));
+              const long double K  = std::pow(S, L) * T * T;
+              const long double dK = K * n * m * (-L * y - 2 * E / T) /
+                                     ((long double)p * (1.0L + y));
+              const long double dS =
+                -m * n * S * y / ((long double)p * (1 + y));
+              const auto rel = [](double a, long double b) {
+                return double(std::abs((long double)a / b - 1.0L));
+              };
+              worst = std::max({worst, rel(se[q], S), rel(dse[q], dS)});
+              if (K > min_relative_conductivity)
+                worst = std::max({worst, rel(kr[q], K), rel(dkr[q], dK)});
+              else
+                {
+                  EXPECT_EQ(kr[q], min_relative_conductivity) << p;
+                  EXPECT_EQ(dkr[q], 0.0) << p;
+                }
+            }
+        }
+      std::cout << "alpha " << alpha << ", n " << n << ": worst relative error "
+                << worst << "\n";
+      EXPECT_LT(worst, 1e-13);
+    }
 }

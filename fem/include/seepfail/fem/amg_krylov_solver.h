@@ -31,6 +31,11 @@ namespace seepfail::fem
     unsigned int aggressive_levels  = 0;    ///< levels of aggressive coarsening
     unsigned int max_interp_entries = 4;    ///< P_max, 0: no truncation
     bool         reuse              = true; ///< keep the hierarchy if it works
+    /** Smoother: "forward-backward" (hybrid Gauss-Seidel forward before the
+     *  coarse-grid correction, backward after it: a symmetric V-cycle at
+     *  one matrix pass per sweep) or "symmetric" (symmetric hybrid
+     *  Gauss-Seidel both ways, PETSc's default: two passes per sweep). */
+    std::string smoother = "forward-backward";
   };
 
   /**

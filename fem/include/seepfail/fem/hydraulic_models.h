@@ -49,10 +49,30 @@ namespace seepfail::fem
     virtual void
     relative_conductivity_and_slope(double psi, double &kr, double &dkr) const;
 
+    /**
+     * @brief \f$k_r\f$ and \f$dk_r/d\psi\f$ at @p count heads at once
+     *        (a cell's quadrature points, for the assembly); by default
+     *        relative_conductivity_and_slope() head by head.
+     */
+    virtual void
+    relative_conductivities(const double *psi,
+                            double       *kr,
+                            double       *dkr,
+                            unsigned int  count) const;
+
     /** @brief \f$S_e\f$ and \f$dS_e/d\psi\f$ [1/m] at @p psi [m]; by
      *         default a central difference (one-sided at 0). */
     virtual void
     effective_saturation_and_slope(double psi, double &se, double &dse) const;
+
+    /** @brief \f$S_e\f$ and \f$dS_e/d\psi\f$ at @p count heads at once
+     *         (the nodes of the storage term); by default
+     *         effective_saturation_and_slope() head by head. */
+    virtual void
+    effective_saturations(const double *psi,
+                          double       *se,
+                          double       *dse,
+                          unsigned int  count) const;
 
     /** @brief Model name as written in the case file. */
     virtual std::string
@@ -78,17 +98,35 @@ namespace seepfail::fem
     double
     relative_conductivity(double psi) const override;
     /** @brief Closed form: with \f$y = (\alpha|\psi|)^n\f$,
-     *  \f$dk_r/d\psi = k_r\,n m\,[-L y - 2(1-T)/T] / (\psi (1+y))\f$,
-     *  \f$T = 1 - (y/(1+y))^m\f$ (differentiating the formula above). */
+     *  \f$dk_r/d\psi = k_r\,n m\,[-L y - 2E/T] / (\psi (1+y))\f$,
+     *  \f$E = (y/(1+y))^m\f$, \f$T = 1 - E\f$ (differentiating the
+     *  formula above); the formulae of relative_conductivities() for one
+     *  head (glibc's scalar functions there, its vector ones for several
+     *  heads: a few ulp apart). */
     void
     relative_conductivity_and_slope(double  psi,
                                     double &kr,
                                     double &dkr) const override;
-    /** @brief Closed form: \f$dS_e/d\psi = -m n S_e y / (\psi (1+y))\f$. */
+    /** @brief The closed forms at @p count heads, vectorised
+     *         (van_genuchten_batch.cc). */
+    void
+    relative_conductivities(const double *psi,
+                            double       *kr,
+                            double       *dkr,
+                            unsigned int  count) const override;
+    /** @brief Closed form: \f$dS_e/d\psi = -m n S_e y / (\psi (1+y))\f$;
+     *  the formulae of effective_saturations() for one head. */
     void
     effective_saturation_and_slope(double  psi,
                                    double &se,
                                    double &dse) const override;
+    /** @brief The closed forms at @p count heads, vectorised
+     *         (van_genuchten_batch.cc). */
+    void
+    effective_saturations(const double *psi,
+                          double       *se,
+                          double       *dse,
+                          unsigned int  count) const override;
     std::string
     name() const override
     {
