@@ -60,8 +60,6 @@ namespace seepfail::sph
 {
   namespace
   {
-    constexpr std::size_t parallel_threshold = 8192;
-
     /** As in soil_coupling.cc: full soil coverage at 0.9 of the fluid
      *  layer's own kernel sum, so that lattice ripples do not count. */
     constexpr double full_coverage = 0.9;

@@ -25,8 +25,6 @@ namespace seepfail::sph
 {
   namespace
   {
-    constexpr std::size_t parallel_threshold = 8192;
-
     /** A fluid particle counts as fully inside the soil when the soil's
      *  kernel coverage is at least this fraction of the fluid layer's own:
      *  lattice ripples of the kernel sums then do not reach the stiff

@@ -17,9 +17,6 @@ namespace seepfail::sph
 {
   namespace
   {
-    // Below this many particles a step is too short for threads to pay.
-    constexpr std::size_t parallel_threshold = 8192;
-
     double
     now()
     {

@@ -118,6 +118,20 @@ namespace seepfail::sph
     std::uint8_t phase          = 0;                ///< a water phase
   };
 
+  /**
+   * @brief Particles (all kinds, walls and pressure layers included) from
+   *        which a step's loops run on OpenMP threads; below it they run on
+   *        one.  Measured with 2 threads (the results are the same either
+   *        way: each particle's sums are its own): the staged sheet pile's
+   *        hand-off region (3 782 particles) held 0.15 s in 3.3 s instead
+   *        of 5.9 s with threads, the `Cut faces = any` region (1 220) its
+   *        0.17 s in 2.0 instead of 2.6 s; a soil column of a few hundred
+   *        took the same 2.0 s with and without (the threads' start and
+   *        barriers eat the gain).  It was 8 192, which left the staged
+   *        regions and the full-domain sheet-pile tanks on one core.
+   */
+  inline constexpr std::size_t parallel_threshold = 1024;
+
   /** @brief Numerical parameters of the solver (immutable during a run). */
   template <int dim>
   struct SolverParameters
