@@ -52,7 +52,12 @@ function(seepfail_add_test name)
     DISCOVERY_MODE PRE_TEST
     DISCOVERY_TIMEOUT 60
     PROPERTIES LABELS ${T_LABEL} TIMEOUT ${T_TIMEOUT} PROCESSORS ${processors}
-      ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMP_NUM_THREADS=${T_THREADS}")
+      ENVIRONMENT "OMP_NUM_THREADS=${T_THREADS}")
+  # One environment entry only: PROPERTIES takes name-value pairs, so a
+  # list value ("A=1;B=2;OMP_NUM_THREADS=1") kept only its first entry as
+  # ENVIRONMENT and made the rest a property of their own; OMP_NUM_THREADS
+  # then never reached the tests, which ran with every core each, two at a
+  # time.  (mpirun is allowed to run as root by its --allow-run-as-root.)
 endfunction()
 
 # The SPH tests do not have the flags of seepfail_sph (-O3 -march=native):
