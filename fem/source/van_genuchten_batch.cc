@@ -54,7 +54,7 @@ namespace seepfail::fem
     // its slope 0.  Saturated heads are evaluated at |psi| = 1 m and the
     // result discarded, so that no lane takes the logarithm of zero.
     const double a_ = alpha, n_ = n, m_ = m, L_ = L;
-    const double floor = min_relative_conductivity;
+    const double kr_floor = min_relative_conductivity;
 #pragma omp simd
     for (unsigned int q = 0; q < count; ++q)
       {
@@ -69,8 +69,8 @@ namespace seepfail::fem
         const double k     = exp(-m_ * L_ * log1p(y)) * T * T;
         const double d =
           k * n_ * m_ * (-L_ * y - 2.0 * E / T) / (-s * (1.0 + y));
-        const bool above = k > floor;
-        kr[q]            = wet ? 1.0 : (above ? k : floor);
+        const bool above = k > kr_floor;
+        kr[q]            = wet ? 1.0 : (above ? k : kr_floor);
         dkr[q]           = wet ? 0.0 : (above ? d : 0.0);
       }
   }
