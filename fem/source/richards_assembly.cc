@@ -1012,19 +1012,34 @@ namespace seepfail::fem
     };
     const LocalValues psi_values(psi), psi_old_values(psi_old);
     const double     *psi_a = psi_values.data, *psi_n = psi_old_values.data;
+    // theta and C = dtheta/dpsi = (theta_s - theta_r) dS_e/dpsi at all of a
+    // soil's nodes in one call (closed form, vectorised for van Genuchten;
+    // it was a central difference, two more S_e evaluations per node).
+    std::vector<double> node_psi, node_se, node_dse;
     for (unsigned int k = 0; k < soils.size(); ++k)
       {
-        const Soil &s = soils[k];
-        for (const unsigned int l : c.soil_nodes[k])
+        const Soil &s     = soils[k];
+        const auto &nodes = c.soil_nodes[k];
+        node_psi.resize(nodes.size());
+        node_se.resize(nodes.size());
+        node_dse.resize(nodes.size());
+        for (std::size_t r = 0; r < nodes.size(); ++r)
+          node_psi[r] = psi_a[nodes[r]];
+        s.model->effective_saturations(node_psi.data(),
+                                       node_se.data(),
+                                       node_dse.data(),
+                                       nodes.size());
+        for (std::size_t r = 0; r < nodes.size(); ++r)
           {
-            const double th_n = old_water_content(c, k, l, s, psi_n[l]);
+            const unsigned int l    = nodes[r];
+            const double       th_n = old_water_content(c, k, l, s, psi_n[l]);
             // C only drives the iteration (the converged step balances
             // theta itself), so a floor is free: it stops dry nodes,
             // where C -> 0, from jumping by -(theta^m - theta^n)/C
-            const double C        = std::max(s.moisture_capacity(psi_a[l]),
+            const double C = std::max((s.theta_s - s.theta_r) * node_dse[r],
                                       parameters.solver.min_capacity);
-            const double th       = s.water_content(psi_a[l]);
-            const double SS       = s.specific_storage * th / s.theta_s;
+            const double th = s.theta_r + (s.theta_s - s.theta_r) * node_se[r];
+            const double SS = s.specific_storage * th / s.theta_s;
             c.storage_slope[k][l] = C + SS; // the diagonal
             c.storage[k][l]       = C * psi_a[l] - (th - th_n) + SS * psi_n[l];
           }
