@@ -534,6 +534,11 @@ main(int argc, char **argv)
   bench->add_option("--particles-2d",
                     sph_options.particles_2d,
                     "sph: water particles of the 2D dam break (default 1e5)");
+  bench->add_option("--particles-soil",
+                    sph_options.particles_soil,
+                    "sph: soil + water particles of the 2D soil block "
+                    "(default 1e5; the ratio to the dam break is printed "
+                    "when the two counts are equal)");
   bench->add_option("--steps-2d",
                     sph_options.steps_2d,
                     "sph: timed steps of the 2D dam break (default 200)");

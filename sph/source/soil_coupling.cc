@@ -160,19 +160,22 @@ namespace seepfail::sph
           continue;
         const std::uint32_t *list = nbr.data() + i * cap;
         const float         *W    = pair_w.data() + i * cap;
-        double s_soil = 0, solid = 0, s_fluid = ps.m[i] / ps.rho[i] * w0;
+        // V_j = m_j / rho_j from continuity_pass() (the densities after the
+        // drift's continuity update).
+        const double *V      = volume.data();
+        double        s_soil = 0, solid = 0, s_fluid = V[i] * w0;
         // Own layer, other layer, boundaries (Solver::nbr_layer_end).
         const std::uint32_t layer_end = nbr_layer_end[i],
                             fluid_end = nbr_fluid_end[i];
         for (std::uint32_t q = 0; q < layer_end; ++q)
           {
             const std::uint32_t j = list[q];
-            s_fluid += ps.m[j] / ps.rho[j] * double(W[q]);
+            s_fluid += V[j] * double(W[q]);
           }
         for (std::uint32_t q = layer_end; q < fluid_end; ++q)
           {
             const std::uint32_t j  = list[q];
-            const double        vw = ps.m[j] / ps.rho[j] * double(W[q]);
+            const double        vw = V[j] * double(W[q]);
             s_soil += vw;
             solid += vw * (1.0 - ps.porosity[j]);
           }
@@ -187,7 +190,7 @@ namespace seepfail::sph
             if (W[q] != 0.0f && ps.kind[j] == ParticleKind::pressure &&
                 ps.porosity[j] < 1.0)
               {
-                const double vw = ps.m[j] / ps.rho[j] * double(W[q]);
+                const double vw = V[j] * double(W[q]);
                 s_soil += vw;
                 solid += vw * (1.0 - ps.porosity[j]);
               }
@@ -631,6 +634,17 @@ namespace seepfail::sph
     const auto        av   = prm.soil_artificial_viscosity;
     const double      dmin = 0.05 * prm.dp;
     soil_stress_gradients();
+    // sigma_j / rho_j^2 once per soil particle, not once per pair (a
+    // division and a strided gather of the 3 x 3 stress in the pair loop;
+    // the same values to the last bit).
+    stress_over_rho2.resize(n);
+#pragma omp parallel for schedule(static) if (n > parallel_threshold)
+    for (std::size_t i = 0; i < n; ++i)
+      if (ps.kind[i] == ParticleKind::fluid && soil_phase[ps.phase[i]])
+        stress_over_rho2[i] =
+          Mat(ps.stress[i].template topLeftCorner<dim, dim>()) /
+          (ps.rho[i] * ps.rho[i]);
+    const Mat *S_R = stress_over_rho2.data();
 #pragma omp parallel for schedule(dynamic, 128) if (n > parallel_threshold)
     for (std::size_t i = 0; i < n; ++i)
       {
@@ -645,7 +659,7 @@ namespace seepfail::sph
         const double         pi    = ps.p[i];
         const double         ci    = soil_wave_speed[i];
         const Mat si   = ps.stress[i].template topLeftCorner<dim, dim>();
-        const Mat si_r = si / (rhoi * rhoi);
+        const Mat si_r = S_R[i];
         Vec<dim>  acc  = Vec<dim>::Zero();
         Vec<dim>  gp   = Vec<dim>::Zero(); // sum V (p_j - p_i) grad W
         bool      wet  = false;
@@ -661,8 +675,7 @@ namespace seepfail::sph
             const double        r2   = rij.squaredNorm();
             const Vec<dim>      grad = double(F[q]) * rij;
             const double        rhoj = ps.rho[j];
-            const Mat sj = ps.stress[j].template topLeftCorner<dim, dim>();
-            acc += ps.m[j] * (si_r + sj / (rhoj * rhoj)) * grad;
+            acc += ps.m[j] * (si_r + S_R[j]) * grad;
             const double vdotr = (vi - ps.v[j]).dot(rij);
             acc -= ps.m[j] *
                    av.pi(vdotr,

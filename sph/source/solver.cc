@@ -313,6 +313,10 @@ namespace seepfail::sph
         rho_new[i] = den > 0 ? num / den : ps.rho[i];
       }
     ps.rho.swap(thread_scratch);
+    if (volume.size() == n)
+#pragma omp parallel for schedule(static) if (n > parallel_threshold)
+      for (std::size_t i = 0; i < n; ++i)
+        volume[i] = ps.m[i] / ps.rho[i];
   }
 
   template <int dim>
@@ -350,6 +354,25 @@ namespace seepfail::sph
           g.resize(cap);
       }
     [[maybe_unused]] const double w_const = K::alpha(inv_h_const);
+    // V_j = m_j / rho_j once per particle, not once per pair: a division in
+    // the pair loop (the same value to the last bit).
+    volume.resize(n);
+#pragma omp parallel for schedule(static) if (n > parallel_threshold)
+    for (std::size_t i = 0; i < n; ++i)
+      volume[i] = ps.m[i] / ps.rho[i];
+    const double *V = volume.data();
+    if constexpr (with_soil)
+      {
+        // One byte per particle for the grouping below: 0 a pore fluid, 1
+        // a soil, 2 a wall, 3 a pressure layer.
+        layer_class.resize(n);
+#pragma omp parallel for schedule(static) if (n > parallel_threshold)
+        for (std::size_t i = 0; i < n; ++i)
+          layer_class[i] = ps.kind[i] == ParticleKind::wall       ? 2
+                           : ps.kind[i] == ParticleKind::pressure ? 3
+                           : soil_phase[ps.phase[i]]              ? 1
+                                                                  : 0;
+      }
 #pragma omp parallel for schedule(dynamic, 128) \
   reduction(max                                 \
             : overflow) if (n > parallel_threshold)
@@ -401,9 +424,8 @@ namespace seepfail::sph
                                                const float         w,
                                                const float         f,
                                                const bool          store) {
-          const int group = ps.kind[j] != ParticleKind::fluid   ? 2
-                            : soil_phase[ps.phase[j]] == soil_i ? 0
-                                                                : 1;
+          const std::uint8_t cj    = layer_class[j];
+          const int          group = cj >= 2 ? 2 : cj == soil_i ? 0 : 1;
           if (!store)
             return group;
           if (group == 0)
@@ -481,12 +503,14 @@ namespace seepfail::sph
               // in 0.5 s (loose sheet pile, 140 mm), the pore water's
               // porosity fell and the region's pore pressure rose 2-7 mm of
               // head above the FEM's.
-              bool at_rest = ps.kind[j] == ParticleKind::wall;
+              bool at_rest;
               if constexpr (with_soil)
-                at_rest = at_rest ||
-                          (soil_i != 0 && ps.kind[j] == ParticleKind::pressure);
+                at_rest = layer_class[j] == 2 ||
+                          (soil_i != 0 && layer_class[j] == 3);
+              else
+                at_rest = ps.kind[j] == ParticleKind::wall;
               const Vec<dim> vij = at_rest ? vi : Vec<dim>(vi - ps.v[j]);
-              sum += ps.m[j] / ps.rho[j] * F * vij.dot(rij);
+              sum += V[j] * F * vij.dot(rij);
             }
         if constexpr (with_soil)
           if (count <= cap)
@@ -516,10 +540,14 @@ namespace seepfail::sph
       }
     if (step_dt > 0)
       {
+        // The volumes follow the new density (soil_porosity() reads them).
 #pragma omp parallel for schedule(static) if (n > parallel_threshold)
         for (std::size_t i = 0; i < n; ++i)
           if (ps.kind[i] == ParticleKind::fluid)
-            ps.rho[i] += step_dt * ps.drho[i];
+            {
+              ps.rho[i] += step_dt * ps.drho[i];
+              volume[i] = ps.m[i] / ps.rho[i];
+            }
       }
   }
 
@@ -712,20 +740,23 @@ namespace seepfail::sph
             if (r2 >= 4.0 * hij * hij)
               continue;
             ++local_pairs;
-            const double r     = std::sqrt(r2);
             const double inv_h = 1.0 / hij;
             double       alpha = alpha_const;
             if constexpr (variable_h)
               alpha = K::alpha(inv_h);
-            const double s = r * inv_h;
             // F = (dW/dr)/r, so that grad_i W_ij = F r_ij (kept from the
-            // continuity pass in a soil run).
+            // continuity pass in a soil run, which then takes r only for
+            // XSPH).
             double F;
             if constexpr (with_soil)
               F = pair_f[i * cap + q];
             else
-              F = r > 1e-12 * hij ? alpha * inv_h * K::shape_derivative(s) / r
-                                  : 0.0;
+              {
+                const double r = std::sqrt(r2);
+                F = r > 1e-12 * hij
+                      ? alpha * inv_h * K::shape_derivative(r * inv_h) / r
+                      : 0.0;
+              }
             const Vec<dim> grad = F * rij;
             const double   h2   = hij * hij;
 
@@ -767,7 +798,10 @@ namespace seepfail::sph
                       xsph += XsphMonaghan1989::factor(eps_xsph,
                                                        mj,
                                                        rho_mean,
-                                                       alpha * K::shape(s)) *
+                                                       alpha *
+                                                         K::shape(
+                                                           std::sqrt(r2) *
+                                                           inv_h)) *
                               vij;
                   }
               }

@@ -534,6 +534,10 @@ namespace seepfail::sph
       }
     };
     std::vector<PairGroups> pair_groups; ///< one per thread
+    /** Per particle, for the grouping of a soil run's pair list: 0 a
+     *  moving particle of a pore fluid, 1 of a soil, 2 a wall, 3 a
+     *  pressure layer (set by continuity_pass()). */
+    std::vector<std::uint8_t> layer_class;
     /** Kernel W_ij = W(r_ij, h0) and F_ij = W'(r_ij, h0) / r_ij (so that
      *  grad_i W_ij = F_ij (x_i - x_j)) of each listed pair, slot for slot
      *  with nbr, h0 = h_factor dp; both 0 beyond 2 h0, F = 0 for
@@ -544,9 +548,14 @@ namespace seepfail::sph
      * instead of evaluating the kernel again (`seepfail bench sph`, soil
      * block). */
     std::vector<float> pair_w, pair_f;
-    /** V_j = m_j / rho_j of each particle for the soil passes; set by
-     *  soil_stress() once the densities of the step are final. */
+    /** V_j = m_j / rho_j of each particle: set by continuity_pass() (for
+     *  its pair loop, then after its density update for soil_porosity()),
+     *  normalise_density(), and soil_stress() once the densities of the
+     *  step are final. */
     std::vector<double> volume;
+    /** sigma / rho^2 (the leading dim x dim block) of each soil particle,
+     *  for the stress term of soil_interactions(). */
+    std::vector<Eigen::Matrix<double, dim, dim>> stress_over_rho2;
     std::uint32_t       next_id = 0; ///< id of the next new particle
     std::vector<double> inflow_mass; ///< mass let in per phase [kg]
     /** Particles in each inflow-only open layer at the first check (see
