@@ -13,6 +13,7 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <iomanip>
 #include <iostream>
 #include <memory>
 #include <sstream>
@@ -68,6 +69,26 @@ namespace seepfail::sph
     for (unsigned d = 0; d < c.dim; ++d)
       if (!(c.domain.upper[d] > c.domain.lower[d]))
         bad("Domain", "upper corner must exceed the lower corner");
+    {
+      // The particles are placed on a lattice of spacing dp over the domain
+      // and its wall skin: refuse a spacing that would walk (and fill) more
+      // sites than a machine holds, before the walk starts (dp = 1e-7 m in a
+      // 0.29 x 0.2 m tank: 6e12 sites, a run that never starts).
+      double sites = 1;
+      for (unsigned d = 0; d < c.dim; ++d)
+        sites *= (c.domain.upper[d] - c.domain.lower[d]) / c.dp +
+                 2.0 * (c.wall_layers + 1);
+      if (sites > max_lattice_sites)
+        {
+          std::ostringstream s;
+          s << "dp = " << c.dp << " m gives " << std::setprecision(2) << sites
+            << " lattice sites over the domain " << box_text(c.domain, c.dim)
+            << " and its walls (at most " << max_lattice_sites
+            << ", about 250 bytes a particle); raise the spacing or shrink "
+               "the domain";
+          bad("Particle spacing", s.str());
+        }
+    }
     if (c.phases.empty())
       bad("Phases", "at least one phase is needed");
     for (const auto &f : c.fills)
@@ -83,6 +104,32 @@ namespace seepfail::sph
               bad("Fill boxes",
                   "box " + box_text(f.box, c.dim) +
                     " is not inside the domain " + box_text(c.domain, c.dim));
+            // The lattice sites lie at lower + (k + 1/2) dp: a box that
+            // spans none of them in some direction holds no particle (a
+            // box filled to a level may: its partial row is spread).
+            for (unsigned d = 0; d < c.dim && !f.level_top; ++d)
+              {
+                const double k = std::ceil(
+                  (f.box.lower[d] - c.domain.lower[d]) / c.dp - 0.5);
+                bool spans = false;
+                for (const double kk : {k - 1, k})
+                  {
+                    // the same rounding as build_particles()
+                    const double x = c.domain.lower[d] + (kk + 0.5) * c.dp;
+                    spans = spans || (x >= f.box.lower[d] && x <= f.box.upper[d]);
+                  }
+                if (!spans)
+                  {
+                    std::ostringstream s;
+                    s << "the " << f.phase << " box "
+                      << box_text(f.box, c.dim)
+                      << " holds no lattice site at dp = " << c.dp
+                      << " m (the sites lie at the domain's lower corner + "
+                         "(k + 1/2) dp): lower 'Particle spacing' or widen "
+                         "the box";
+                    bad("Fill boxes", s.str());
+                  }
+              }
           }
         else if (f.shape == FillRegion::Shape::polygon)
           {

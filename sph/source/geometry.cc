@@ -6,6 +6,7 @@
 #include <cmath>
 #include <limits>
 #include <map>
+#include <sstream>
 #include <stdexcept>
 
 namespace seepfail::sph
@@ -180,7 +181,9 @@ namespace seepfail::sph
       pressure_phase[b] =
         phase_index(c, c.pressure_boundaries[b].phase, "Pressure boundaries");
 
-    std::array<long, 3> k{0, 0, 0};
+    // Lattice sites inside each fill (a fill that holds none is an error).
+    std::vector<std::size_t> fill_sites(c.fills.size(), 0);
+    std::array<long, 3>      k{0, 0, 0};
     for (k[2] = (dim == 3 ? lo[2] : 0); k[2] <= (dim == 3 ? hi[2] : 0); ++k[2])
       for (k[1] = lo[1]; k[1] <= hi[1]; ++k[1])
         for (k[0] = lo[0]; k[0] <= hi[0]; ++k[0])
@@ -195,6 +198,7 @@ namespace seepfail::sph
                 for (std::size_t f = 0; f < c.fills.size(); ++f)
                   if (in_fill<dim>(c.fills[f], x, k[0], dp))
                     {
+                      ++fill_sites[f];
                       if (c.phases[fill_phase[f]].is_soil())
                         soil = fill_phase[f];
                       else
@@ -303,6 +307,44 @@ namespace seepfail::sph
             ps.normal.back() = (best_x - x) / best;
             ps.depth.back()  = best - 0.5 * dp;
           }
+    // A fill the lattice misses (thinner than dp, or dp larger than the
+    // region) would leave a run that looks complete without its water or
+    // soil.  A box filled to a level (FillRegion::level_top) may hold no
+    // site by right: its partial row is spread over the columns, and a
+    // hand-off's one-column pond fills are such boxes.
+    for (std::size_t f = 0; f < c.fills.size(); ++f)
+      if (fill_sites[f] == 0 && !c.fills[f].level_top)
+        {
+          const auto        &fill = c.fills[f];
+          std::ostringstream s;
+          const char        *entry = "Fill boxes";
+          s << "the " << fill.phase << " ";
+          if (fill.shape == FillRegion::Shape::box)
+            {
+              s << "box ";
+              for (int d = 0; d < dim; ++d)
+                s << (d ? "," : "") << fill.box.lower[d];
+              s << " ; ";
+              for (int d = 0; d < dim; ++d)
+                s << (d ? "," : "") << fill.box.upper[d];
+            }
+          else if (fill.shape == FillRegion::Shape::polygon)
+            {
+              entry = "Fill polygons";
+              s << "polygon of " << fill.vertices.size() << " vertices";
+            }
+          else
+            {
+              entry = "Fill spheres";
+              s << "sphere of radius " << fill.radius << " m";
+            }
+          s << " holds no lattice site at dp = " << dp
+            << " m (the sites lie at the domain's lower corner + (k + 1/2) "
+               "dp, outside walls): lower 'Particle spacing' or widen the "
+               "region";
+          throw std::runtime_error("SPH entry '" + std::string(entry) +
+                                   "': " + s.str());
+        }
 
     if constexpr (dim == 2)
       for (const auto &line : c.wall_polylines)

@@ -56,6 +56,48 @@ TEST(CaseDescription, RejectsTooFewWallLayersForTheKernelSupport)
   EXPECT_NE(message_of(c).find("Wall layers"), std::string::npos);
 }
 
+// A spacing whose lattice no machine holds is refused before the particles
+// are placed (dp = 1e-7 m in the 0.29 x 0.17 m tank: 5e12 sites; the run had
+// hung placing them).
+TEST(CaseDescription, RejectsASpacingWithTooManyLatticeSites)
+{
+  auto c = dam_break_2d(0.05715, 1e-7);
+  const auto m = message_of(c);
+  EXPECT_NE(m.find("Particle spacing"), std::string::npos) << m;
+  EXPECT_NE(m.find("lattice sites"), std::string::npos) << m;
+  c = dam_break_2d(0.05715, 0.05715 / 10);
+  EXPECT_EQ(message_of(c), "");
+}
+
+// A fill that holds no lattice site (here the column a = 57 mm wide at
+// dp = 0.2 m) is refused by the check and by the particle builder, instead
+// of a run that finishes without its water.
+TEST(CaseDescription, RejectsAFillThatHoldsNoLatticeSite)
+{
+  auto c = dam_break_2d(0.05715, 0.05715 / 10);
+  // 2 mm thick, between the rows at 1/2 and 3/2 dp = 2.9 and 8.6 mm.
+  c.fills[0].box.lower[1] = 3.0e-3;
+  c.fills[0].box.upper[1] = 5.0e-3;
+  const auto m            = message_of(c);
+  EXPECT_NE(m.find("Fill boxes"), std::string::npos) << m;
+  EXPECT_NE(m.find("holds no lattice site"), std::string::npos) << m;
+  try
+    {
+      build_particles<2>(c);
+      ADD_FAILURE() << "build_particles accepted an empty fill";
+    }
+  catch (const std::runtime_error &e)
+    {
+      EXPECT_NE(std::string(e.what()).find("holds no lattice site"),
+                std::string::npos)
+        << e.what();
+    }
+  // Reaching the second row, it holds that row.
+  c.fills[0].box.upper[1] = 9.0e-3;
+  EXPECT_EQ(message_of(c), "");
+  EXPECT_GT(build_particles<2>(c).size(), 0u);
+}
+
 TEST(Geometry, WallNormalsPointIntoTheTankAndDepthsAreHalfSpacings)
 {
   const auto c  = dam_break_2d(0.05715, 0.05715 / 10);

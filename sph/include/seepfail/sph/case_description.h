@@ -239,6 +239,11 @@ namespace seepfail::sph
     std::filesystem::path restart_file;
   };
 
+  /** @brief The most lattice sites a case's spacing may put over its
+   *         domain and walls (validate()): 2e8 sites, about 50 GB of
+   *         particles. */
+  inline constexpr double max_lattice_sites = 2e8;
+
   /**
    * @brief Check a description; throws std::runtime_error naming the entry
    *        and what is allowed.
