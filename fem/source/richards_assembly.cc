@@ -1035,9 +1035,19 @@ namespace seepfail::fem
             const double       th_n = old_water_content(c, k, l, s, psi_n[l]);
             // C only drives the iteration (the converged step balances
             // theta itself), so a floor is free: it stops dry nodes,
-            // where C -> 0, from jumping by -(theta^m - theta^n)/C
-            const double C = std::max((s.theta_s - s.theta_r) * node_dse[r],
-                                      parameters.solver.min_capacity);
+            // where C -> 0, from jumping by -(theta^m - theta^n)/C.  Not at
+            // a node saturated at both psi^m and psi^n: there theta^m =
+            // theta^n = theta_s, the storage S_s S_w is linear and exact,
+            // and a floor far above S_s turns the step into a fixed-point
+            // iteration that contracts by about C_min / (C_min + S_s) when
+            // dt is small (the sheet-pile tank from a 1 ms first step: the
+            // change fell by 0.89 per iteration, 50 iterations left 4e-6 m
+            // and the step shrank to the minimum; 3 iterations without it).
+            const bool saturated = psi_a[l] >= 0 && psi_n[l] >= 0;
+            const double C =
+              saturated ? (s.theta_s - s.theta_r) * node_dse[r]
+                        : std::max((s.theta_s - s.theta_r) * node_dse[r],
+                                   parameters.solver.min_capacity);
             const double th = s.theta_r + (s.theta_s - s.theta_r) * node_se[r];
             const double SS = s.specific_storage * th / s.theta_s;
             c.storage_slope[k][l] = C + SS; // the diagonal

@@ -90,6 +90,29 @@ TEST(SheetPileTank, PrismCriticalHeadsMatchTheSeedWithinTenPercent)
   EXPECT_NEAR(dense, 0.194, 0.10 * 0.194);
 }
 
+// Modified Picard from a small first step (Celia et al. 1990, with the
+// floor of C in the matrix): the raising case's tank from a 1 ms step, the
+// ground saturated below the 50 mm head.  With the floor C_min = 1e-4 1/m
+// also at saturated nodes (S_s = 1e-5 1/m) the iteration had contracted
+// by about 0.89 per step (4e-6 m left after 50 iterations), the step shrank
+// below the minimum and the run failed at t = 0; without it at nodes
+// saturated at both levels each step converges in 2 iterations.
+TEST(SheetPileRaising, ModifiedPicardConvergesFromAMillisecondFirstStep)
+{
+  auto p              = read_case(cases / "sheet_pile_raising.prm");
+  p.time.initial_step = 1e-3;
+  p.time.end_time     = 20;
+  p.validate();
+  RichardsProblem<2> problem(p, MPI_COMM_SELF);
+  problem.setup();
+  ASSERT_NO_THROW(problem.run([] {}));
+  std::cout << "1 ms first step: " << problem.n_steps << " steps, "
+            << problem.total_nonlinear << " Picard iterations, "
+            << problem.n_failed_steps << " failed\n";
+  EXPECT_EQ(problem.n_failed_steps, 0u);
+  EXPECT_LE(problem.total_nonlinear, 3 * problem.n_steps);
+}
+
 TEST(RechargeCase, ReportsARisingWaterTableUnderTheInfiltration)
 {
   auto p          = read_case(cases / "fem_recharge.prm");
