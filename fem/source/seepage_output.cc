@@ -167,6 +167,7 @@ namespace seepfail::fem
       , run(run)
       , post(problem.parameters.post)
   {
+    check_postprocessing_geometry();
     std::vector<std::string> cols = {"time_s"};
     for (const auto &bc : problem.parameters.boundaries)
       cols.push_back("inflow_" + slot_name(bc) + "_m3_per_s");
@@ -391,6 +392,80 @@ namespace seepfail::fem
                          iup);
         }
     return Utilities::MPI::min(fs, problem.comm);
+  }
+
+  template <int dim>
+  void
+  SeepageOutput<dim>::check_postprocessing_geometry() const
+  {
+    // Before any file is written: a probe or a prism off the mesh would give
+    // NaN columns, or a prism whose missing base points count as zero
+    // excess head, and a run that looks complete.
+    const auto fail = [](const std::string &entry, const std::string &what) {
+      throw std::runtime_error("FEM case entry 'FEM/Postprocessing/" + entry +
+                               "': " + what);
+    };
+    const auto inside = [&](const Point<dim> &p) {
+      double         psi;
+      Tensor<1, dim> gh;
+      return problem.evaluate(p, psi, gh);
+    };
+    const auto text = [](const Point<dim> &p) {
+      std::ostringstream s;
+      for (unsigned int d = 0; d < dim; ++d)
+        s << (d ? ", " : "(") << p[d];
+      s << ")";
+      return s.str();
+    };
+    for (std::size_t k = 0; k < post.point_probes.size(); ++k)
+      {
+        Point<dim> p;
+        for (unsigned int d = 0; d < dim; ++d)
+          p[d] = post.point_probes[k][d];
+        if (!inside(p))
+          fail("Point probes",
+               "point " + std::to_string(k + 1) + " " + text(p) +
+                 " lies outside the mesh");
+      }
+    for (std::size_t l = 0; l < post.line_probes.size(); ++l)
+      {
+        const auto        &lp = post.line_probes[l];
+        const unsigned int n  = static_cast<unsigned int>(lp.back());
+        bool               any = false;
+        for (unsigned int k = 0; k < n && !any; ++k)
+          {
+            Point<dim> p;
+            for (unsigned int d = 0; d < dim; ++d)
+              p[d] = lp[d] + (lp[dim + d] - lp[d]) * k / (n - 1.0);
+            any = inside(p);
+          }
+        if (!any)
+          fail("Line probes",
+               "line " + std::to_string(l + 1) +
+                 " has none of its points inside the mesh");
+      }
+    if (post.prism)
+      {
+        // The prism D x D/2 beside the pile (Terzaghi 1943): its base at
+        // the pile's tip and its centre must lie in the soil.
+        const double D = post.penetration, zb = post.ground_level - D;
+        for (const double f : {0.02, 0.5, 0.98})
+          {
+            Point<dim> p;
+            p[0]       = post.pile_x + post.prism_side * f * 0.5 * D;
+            p[dim - 1] = zb;
+            if (!inside(p))
+              fail("Terzaghi prism",
+                   "the prism's base at the pile tip (depth " +
+                     std::to_string(D) + " m below the ground level " +
+                     std::to_string(post.ground_level) + " m, from x = " +
+                     std::to_string(post.pile_x) + " m to " +
+                     std::to_string(post.pile_x + post.prism_side * 0.5 * D) +
+                     " m) leaves the mesh at " + text(p) +
+                     ": check Sheet pile x, Ground level, Penetration depth "
+                     "and Downstream side");
+          }
+      }
   }
 
   template <int dim>

@@ -113,6 +113,43 @@ TEST(SheetPileRaising, ModifiedPicardConvergesFromAMillisecondFirstStep)
   EXPECT_LE(problem.total_nonlinear, 3 * problem.n_steps);
 }
 
+// A probe or the Terzaghi prism off the mesh is refused before any output
+// (a 5 m deep prism in the 0.3 m deep tank had counted its missing base as
+// zero excess head and finished the run).
+TEST(SheetPileTank, ProbesAndPrismOffTheMeshAreRefusedNamingTheEntry)
+{
+  const auto message = [](const SeepageParameters &p) {
+    RichardsProblem<2> problem(p, MPI_COMM_SELF);
+    problem.setup();
+    seepfail::RunDirectory run(test_support::scratch("tank_off_mesh"),
+                               "t",
+                               "t",
+                               false);
+    try
+      {
+        SeepageOutput<2> out(problem, run);
+      }
+    catch (const std::runtime_error &e)
+      {
+        return std::string(e.what());
+      }
+    return std::string();
+  };
+  auto p = read_case(cases / "sheet_pile_tank.prm");
+  p.validate();
+  EXPECT_EQ(message(p), "");
+  auto deep             = p;
+  deep.post.penetration = 5.0;
+  const auto m          = message(deep);
+  EXPECT_NE(m.find("Terzaghi prism"), std::string::npos) << m;
+  EXPECT_NE(m.find("leaves the mesh"), std::string::npos) << m;
+  auto far = p;
+  far.post.point_probes.push_back({10.0, 10.0});
+  const auto m2 = message(far);
+  EXPECT_NE(m2.find("Point probes"), std::string::npos) << m2;
+  EXPECT_NE(m2.find("outside the mesh"), std::string::npos) << m2;
+}
+
 TEST(RechargeCase, ReportsARisingWaterTableUnderTheInfiltration)
 {
   auto p          = read_case(cases / "fem_recharge.prm");

@@ -76,6 +76,13 @@ namespace seepfail::fem
     PrismResult
     terzaghi_prism() const;
 
+    /** @brief Throws std::runtime_error naming the entry when a point
+     *         probe, a whole line probe or the Terzaghi prism's base lies
+     *         outside the mesh (called by the constructor, before any file
+     *         is written; collective). */
+    void
+    check_postprocessing_geometry() const;
+
     /**
      * @brief Write @p field (one value per active cell, indexed by
      *        active_cell_index()) into every VTU from now on as @p name.
