@@ -739,9 +739,22 @@ namespace seepfail::coupling
     const long nx = std::lround((x1 - x0) / dp),
                nz = std::lround((zg - z0) / dp);
     if (nx < 4 || nz < 4)
-      throw std::runtime_error("staged hand-off: the region " +
-                               box_text(x0, z0, x1, zg) +
-                               " is smaller than 4 particle spacings");
+      {
+        const bool apart = region.x1 <= m.x0 || region.x0 >= m.x1 ||
+                           region.z0 >= zg || region.z1 <= m.z0;
+        std::ostringstream s;
+        s << "staged hand-off: the region (with the buffer) ";
+        if (apart)
+          s << "lies outside the mesh's soil "
+            << box_text(m.x0, m.z0, m.x1, zg);
+        else
+          s << "holds " << box_text(x0, z0, x1, zg)
+            << " of the mesh's soil, less than 4 particle spacings (dp = "
+            << dp << " m) across";
+        s << " (entry 'Staged/Region', or the criterion's region and "
+             "'Staged/Buffer')";
+        throw std::runtime_error(s.str());
+      }
     const double tol        = 1e-9 * (1 + std::abs(m.x1) + std::abs(m.z1));
     const bool   wall_left  = x0 <= m.x0 + tol;
     const bool   wall_right = x1 >= m.x1 - tol;

@@ -1359,6 +1359,32 @@ TEST(StagedCaseFile, BadStagedEntriesAreNamed)
   EXPECT_NE(m.find("Criterion"), std::string::npos) << m;
 }
 
+// A given region off the mesh is refused once the mesh is read, before the
+// FEM marches (it had failed only at its hand-off, with a message about a
+// region "smaller than 4 particle spacings").
+TEST(StagedCaseFile, ARegionOffTheMeshIsRefusedBeforeTheFemRuns)
+{
+  const auto c = staged_case([](std::string t) {
+    return std::regex_replace(t,
+                              std::regex("set Buffer                  = 0.1"),
+                              "set Buffer = 0.1\n  set Region = 5,5 ; 6,6");
+  });
+  const fs::path dir = scratch("region_off_mesh");
+  RunDirectory   run(dir, "staged", "test");
+  try
+    {
+      coupling::run_case(c, run, MPI_COMM_SELF);
+      ADD_FAILURE() << "a region off the mesh ran";
+    }
+  catch (const std::exception &e)
+    {
+      const std::string m = e.what();
+      EXPECT_NE(m.find("Staged/Region"), std::string::npos) << m;
+      EXPECT_NE(m.find("lies outside the mesh"), std::string::npos) << m;
+    }
+  EXPECT_FALSE(fs::exists(dir / "fem_boundary_fluxes.csv"));
+}
+
 // `seepfail compare` holds the full-domain SPH's reservoir at tailwater + dH:
 // the water box above the ground over the upstream probe.
 TEST(Comparison, HoldsTheFullDomainReservoirAtTheHead)
