@@ -280,6 +280,60 @@ namespace seepfail::coupling
     return names;
   }
 
+  namespace
+  {
+    /** Subsections of @p parent ('A/B', empty: the top) named like
+     *  @p name: containing it or contained in it (case-insensitive), or
+     *  within 3 edits of it; at most 3. */
+    std::vector<std::string>
+    closest_subsection_names(const std::string &parent, const std::string &name)
+    {
+      const auto lower = [](std::string t) {
+        for (auto &ch : t)
+          ch = char(std::tolower(static_cast<unsigned char>(ch)));
+        return t;
+      };
+      std::vector<std::string> subsections;
+      for_each_entry(declared_tree(),
+                     "",
+                     [&](const std::string &path,
+                         const std::string &,
+                         const nlohmann::json &) {
+                       std::string rest;
+                       if (parent.empty())
+                         rest = path;
+                       else if (path.rfind(parent + "/", 0) == 0)
+                         rest = path.substr(parent.size() + 1);
+                       if (rest.empty())
+                         return;
+                       const std::string first = rest.substr(0, rest.find('/'));
+                       if (std::find(subsections.begin(),
+                                     subsections.end(),
+                                     first) == subsections.end())
+                         subsections.push_back(first);
+                     });
+      std::vector<std::pair<std::size_t, std::string>> ranked;
+      const std::string n = lower(name);
+      for (const auto &sub : subsections)
+        {
+          const std::string l = lower(sub);
+          const std::size_t d = edit_distance(name, sub);
+          if (l.find(n) != std::string::npos || n.find(l) != std::string::npos)
+            ranked.emplace_back(0, sub);
+          else if (d <= 3 && d < sub.size())
+            ranked.emplace_back(d, sub);
+        }
+      std::stable_sort(ranked.begin(), ranked.end(), [](const auto &a, const auto &b) {
+        return a.first < b.first;
+      });
+      std::vector<std::string> names;
+      for (const auto &r : ranked)
+        if (names.size() < 3)
+          names.push_back(parent.empty() ? r.second : parent + "/" + r.second);
+      return names;
+    }
+  } // namespace
+
   Case::Case(const std::filesystem::path &file)
       : case_file(file)
   {
@@ -319,6 +373,30 @@ namespace seepfail::coupling
             if (!near.empty())
               {
                 m += " Did you mean";
+                for (std::size_t i = 0; i < near.size(); ++i)
+                  m += (i ? " or '" : " '") + near[i] + "'";
+                m += "?";
+              }
+          }
+        if (std::regex_search(
+              m,
+              match,
+              std::regex("no such subsection to be entered: (.+?)[ .]*$")))
+          {
+            // deal.II names the path with dots: FEM.Solver
+            std::string       path = match[1].str(), parent, name = path;
+            const std::size_t dot  = path.rfind('.');
+            if (dot != std::string::npos)
+              {
+                parent = std::regex_replace(path.substr(0, dot),
+                                            std::regex("\\."),
+                                            "/");
+                name   = path.substr(dot + 1);
+              }
+            const auto near = closest_subsection_names(parent, name);
+            if (!near.empty())
+              {
+                m += " Did you mean subsection";
                 for (std::size_t i = 0; i < near.size(); ++i)
                   m += (i ? " or '" : " '") + near[i] + "'";
                 m += "?";

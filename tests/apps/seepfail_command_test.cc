@@ -81,6 +81,19 @@ TEST(SeepfailCommand, CheckNamesMisspeltEntryAndLine)
   EXPECT_TRUE(contains(r.output, "Did you mean 'Title'")) << r.output;
 }
 
+TEST(SeepfailCommand, CheckNamesMisspeltSubsectionWithItsNeighbours)
+{
+  const auto file = write_case(
+    "typo_sub.prm",
+    "set Analysis = fem\nsubsection FEM\n  subsection Solver\n  end\nend\n");
+  const auto r = seepfail("check " + file.string());
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_TRUE(contains(r.output, "Line <3>")) << r.output;
+  EXPECT_TRUE(contains(r.output, "FEM.Solver")) << r.output;
+  EXPECT_TRUE(contains(r.output, "'FEM/Nonlinear solver'")) << r.output;
+  EXPECT_TRUE(contains(r.output, "'FEM/Linear solver'")) << r.output;
+}
+
 TEST(SeepfailCommand, CheckRejectsValueOutsideItsPattern)
 {
   const auto file = write_case("bad_value.prm", "set Analysis = dem\n");
