@@ -83,6 +83,7 @@ namespace
     try
       {
         const coupling::Case c(file);
+        coupling::check_case_geometry(c, MPI_COMM_WORLD);
         if (is_root(MPI_COMM_WORLD))
           std::cout << file << ": OK (Analysis = "
                     << coupling::to_string(c.analysis().kind) << ")\n";
@@ -90,7 +91,11 @@ namespace
       }
     catch (const std::exception &e)
       {
-        report_error(MPI_COMM_WORLD, coupling::message_of(e));
+        std::string m = coupling::message_of(e);
+        if (m.find(std::filesystem::path(file).filename().string()) ==
+            std::string::npos)
+          m = file + ": " + m; // the mesh checks name only the entry
+        report_error(MPI_COMM_WORLD, m);
         return exit_bad_input;
       }
   }
@@ -546,7 +551,7 @@ main(int argc, char **argv)
   bench->add_flag("--only-2d", only_2d, "sph: skip the 3D case");
 
   auto *check =
-    app.add_subcommand("check", "validate a case file without running it");
+    app.add_subcommand("check", "validate a case file without running it (a FEM or staged case's mesh is read and its probes, prism and region checked against it)");
   check->add_option("case", case_file, "case file (.prm or .json)")->required();
 
   auto *params = app.add_subcommand(

@@ -1,5 +1,8 @@
 #include <seepfail/coupling/case_file.h>
 #include <seepfail/coupling/sph_case_parameters.h>
+#include <seepfail/coupling/staged_analysis.h>
+#include <seepfail/fem/richards_problem.h>
+#include <seepfail/fem/seepage_output.h>
 
 #include <deal.II/base/exceptions.h>
 
@@ -444,6 +447,26 @@ namespace seepfail::coupling
         throw CaseError(where + ": " + message_of(e));
       }
     parameter_values = values_as_json(prm);
+  }
+
+  void
+  check_case_geometry(const Case &c, MPI_Comm communicator)
+  {
+    const auto kind = c.analysis().kind;
+    if (kind != AnalysisKind::fem && kind != AnalysisKind::staged)
+      return;
+    if (c.fem().dim == 3)
+      {
+        fem::RichardsProblem<3> problem(c.fem(), communicator);
+        problem.setup();
+        fem::check_postprocessing_geometry(problem);
+        return;
+      }
+    fem::RichardsProblem<2> problem(c.fem(), communicator);
+    problem.setup();
+    fem::check_postprocessing_geometry(problem);
+    if (kind == AnalysisKind::staged)
+      check_staged_region(problem, c.staged());
   }
 
   void

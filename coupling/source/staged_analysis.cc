@@ -470,6 +470,29 @@ namespace seepfail::coupling
   } // namespace
 
   void
+  check_staged_region(const fem::RichardsProblem<2> &problem,
+                      const StagedParameters        &staged)
+  {
+    if (staged.region.size() != 4)
+      return;
+    // A given region off the mesh would fail only at its hand-off.
+    const auto box = dealii::GridTools::compute_bounding_box(
+                       problem.get_dof_handler().get_triangulation())
+                       .get_boundary_points();
+    const auto &r = staged.region; // x0, z0, x1, z1
+    if (r[2] <= box.first[0] || r[0] >= box.second[0] ||
+        r[3] <= box.first[1] || r[1] >= box.second[1])
+      {
+        std::ostringstream s;
+        s << "entry 'Staged/Region' = " << r[0] << "," << r[1] << " ; "
+          << r[2] << "," << r[3] << " lies outside the mesh ["
+          << box.first[0] << ", " << box.second[0] << "] x [" << box.first[1]
+          << ", " << box.second[1] << "] m";
+        throw std::runtime_error(s.str());
+      }
+  }
+
+  void
   run_staged_analysis(const fem::SeepageParameters   &fem,
                       const sph::CaseDescription     &sph_case,
                       const StagedParameters         &staged,
@@ -495,24 +518,7 @@ namespace seepfail::coupling
 
     fem::RichardsProblem<2> problem(fem, comm);
     problem.setup();
-    if (staged.region.size() == 4)
-      {
-        // A given region off the mesh would fail only at its hand-off.
-        const auto box = dealii::GridTools::compute_bounding_box(
-                           problem.get_dof_handler().get_triangulation())
-                           .get_boundary_points();
-        const auto &r = staged.region; // x0, z0, x1, z1
-        if (r[2] <= box.first[0] || r[0] >= box.second[0] ||
-            r[3] <= box.first[1] || r[1] >= box.second[1])
-          {
-            std::ostringstream s;
-            s << "entry 'Staged/Region' = " << r[0] << "," << r[1] << " ; "
-              << r[2] << "," << r[3] << " lies outside the mesh ["
-              << box.first[0] << ", " << box.second[0] << "] x ["
-              << box.first[1] << ", " << box.second[1] << "] m";
-            throw std::runtime_error(s.str());
-          }
-      }
+    check_staged_region(problem, staged);
     fem::SeepageOutput<2> output(problem, run);
     const auto            n_cells =
       problem.get_dof_handler().get_triangulation().n_active_cells();

@@ -167,7 +167,7 @@ namespace seepfail::fem
       , run(run)
       , post(problem.parameters.post)
   {
-    check_postprocessing_geometry();
+    check_postprocessing_geometry(problem);
     std::vector<std::string> cols = {"time_s"};
     for (const auto &bc : problem.parameters.boundaries)
       cols.push_back("inflow_" + slot_name(bc) + "_m3_per_s");
@@ -396,8 +396,9 @@ namespace seepfail::fem
 
   template <int dim>
   void
-  SeepageOutput<dim>::check_postprocessing_geometry() const
+  check_postprocessing_geometry(const RichardsProblem<dim> &problem)
   {
+    const auto &post = problem.parameters.post;
     // Before any file is written: a probe or a prism off the mesh would give
     // NaN columns, or a prism whose missing base points count as zero
     // excess head, and a run that looks complete.
@@ -807,4 +808,8 @@ namespace seepfail::fem
 
   template class SeepageOutput<2>;
   template class SeepageOutput<3>;
+  template void
+  check_postprocessing_geometry(const RichardsProblem<2> &);
+  template void
+  check_postprocessing_geometry(const RichardsProblem<3> &);
 } // namespace seepfail::fem

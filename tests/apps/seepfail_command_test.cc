@@ -5,6 +5,8 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <regex>
+#include <sstream>
 #include <string>
 #include <sys/wait.h>
 
@@ -92,6 +94,32 @@ TEST(SeepfailCommand, CheckNamesMisspeltSubsectionWithItsNeighbours)
   EXPECT_TRUE(contains(r.output, "FEM.Solver")) << r.output;
   EXPECT_TRUE(contains(r.output, "'FEM/Nonlinear solver'")) << r.output;
   EXPECT_TRUE(contains(r.output, "'FEM/Linear solver'")) << r.output;
+}
+
+// `check` reads a FEM case's mesh: a point probe off it is bad input.
+TEST(SeepfailCommand, CheckRefusesAProbeOffTheMesh)
+{
+  std::ifstream     in(fs::path(SEEPFAIL_SOURCE_DIR) /
+                   "apps/cases/sheet_pile_tank.prm");
+  std::stringstream text;
+  text << in.rdbuf();
+  std::string t = std::regex_replace(
+    text.str(),
+    std::regex("\\.\\./\\.\\./meshes"),
+    (fs::path(SEEPFAIL_SOURCE_DIR) / "meshes").string());
+  t = std::regex_replace(t,
+                         std::regex("set Point probes = [^\n]*"),
+                         "set Point probes = 0.01, -0.05; 3, 3");
+  const auto file = write_case("probe_off.prm", t);
+  const auto ok   = seepfail("check " + (fs::path(SEEPFAIL_SOURCE_DIR) /
+                                       "apps/cases/sheet_pile_tank.prm")
+                                        .string());
+  EXPECT_EQ(ok.exit_code, 0) << ok.output;
+  const auto r = seepfail("check " + file.string());
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_TRUE(contains(r.output, "probe_off.prm")) << r.output;
+  EXPECT_TRUE(contains(r.output, "Point probes")) << r.output;
+  EXPECT_TRUE(contains(r.output, "outside the mesh")) << r.output;
 }
 
 TEST(SeepfailCommand, CheckRejectsValueOutsideItsPattern)

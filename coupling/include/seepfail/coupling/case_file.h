@@ -198,6 +198,16 @@ namespace seepfail::coupling
   run_case(const Case &c, RunDirectory &run, MPI_Comm communicator);
 
   /**
+   * @brief What only the mesh can tell, for `seepfail check`: a FEM or
+   *        staged case's mesh is built (not solved) and its probes,
+   *        Terzaghi prism and staged region checked against it
+   *        (fem::check_postprocessing_geometry(), check_staged_region()).
+   *        Throws std::runtime_error naming the entry.
+   */
+  void
+  check_case_geometry(const Case &c, MPI_Comm communicator);
+
+  /**
    * @brief The useful text of an exception: for deal.II exceptions only the
    *        "additional information" (no source location or stack trace).
    */

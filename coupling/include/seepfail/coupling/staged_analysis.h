@@ -431,6 +431,13 @@ namespace seepfail::coupling
   double
   kozeny_carman_ratio(double e, double e0);
 
+  /** @brief Throws std::runtime_error naming 'Staged/Region' when a
+   *         given region lies outside the mesh of @p problem (after its
+   *         setup()). */
+  void
+  check_staged_region(const fem::RichardsProblem<2> &problem,
+                      const StagedParameters        &staged);
+
   /** @brief Run the staged analysis (2D, one MPI process).  With
    *         @p bubble_field enabled the FEM advances the air-bubble model
    *         (@p bubbles) on its cells after every step, the criterion sees

@@ -39,6 +39,15 @@ namespace seepfail::fem
    *        method is collective over the problem's communicator, only the
    *        writer rank touches files.
    */
+  /** @brief Throws std::runtime_error naming the entry when a point probe,
+   *         a whole line probe or the Terzaghi prism's base lies outside the
+   *         mesh of @p problem (after its setup(); collective).  The
+   *         SeepageOutput constructor calls it before any file is written,
+   *         `seepfail check` without running. */
+  template <int dim>
+  void
+  check_postprocessing_geometry(const RichardsProblem<dim> &problem);
+
   template <int dim>
   class SeepageOutput
   {
@@ -75,13 +84,6 @@ namespace seepfail::fem
     /** @brief The Terzaghi prism of the Postprocessing entries. */
     PrismResult
     terzaghi_prism() const;
-
-    /** @brief Throws std::runtime_error naming the entry when a point
-     *         probe, a whole line probe or the Terzaghi prism's base lies
-     *         outside the mesh (called by the constructor, before any file
-     *         is written; collective). */
-    void
-    check_postprocessing_geometry() const;
 
     /**
      * @brief Write @p field (one value per active cell, indexed by
