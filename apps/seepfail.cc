@@ -550,8 +550,10 @@ main(int argc, char **argv)
   bool only_2d = false;
   bench->add_flag("--only-2d", only_2d, "sph: skip the 3D case");
 
-  auto *check =
-    app.add_subcommand("check", "validate a case file without running it (a FEM or staged case's mesh is read and its probes, prism and region checked against it)");
+  auto *check = app.add_subcommand(
+    "check",
+    "validate a case file without running it (a FEM or staged case's mesh is "
+    "read and its probes, prism and region checked against it)");
   check->add_option("case", case_file, "case file (.prm or .json)")->required();
 
   auto *params = app.add_subcommand(

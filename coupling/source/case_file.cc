@@ -316,7 +316,7 @@ namespace seepfail::coupling
                          subsections.push_back(first);
                      });
       std::vector<std::pair<std::size_t, std::string>> ranked;
-      const std::string n = lower(name);
+      const std::string                                n = lower(name);
       for (const auto &sub : subsections)
         {
           const std::string l = lower(sub);
@@ -326,9 +326,11 @@ namespace seepfail::coupling
           else if (d <= 3 && d < sub.size())
             ranked.emplace_back(d, sub);
         }
-      std::stable_sort(ranked.begin(), ranked.end(), [](const auto &a, const auto &b) {
-        return a.first < b.first;
-      });
+      std::stable_sort(ranked.begin(),
+                       ranked.end(),
+                       [](const auto &a, const auto &b) {
+                         return a.first < b.first;
+                       });
       std::vector<std::string> names;
       for (const auto &r : ranked)
         if (names.size() < 3)
@@ -388,7 +390,7 @@ namespace seepfail::coupling
           {
             // deal.II names the path with dots: FEM.Solver
             std::string       path = match[1].str(), parent, name = path;
-            const std::size_t dot  = path.rfind('.');
+            const std::size_t dot = path.rfind('.');
             if (dot != std::string::npos)
               {
                 parent = std::regex_replace(path.substr(0, dot),

@@ -749,8 +749,8 @@ namespace seepfail::coupling
             << box_text(m.x0, m.z0, m.x1, zg);
         else
           s << "holds " << box_text(x0, z0, x1, zg)
-            << " of the mesh's soil, less than 4 particle spacings (dp = "
-            << dp << " m) across";
+            << " of the mesh's soil, less than 4 particle spacings (dp = " << dp
+            << " m) across";
         s << " (entry 'Staged/Region', or the criterion's region and "
              "'Staged/Buffer')";
         throw std::runtime_error(s.str());

@@ -480,14 +480,14 @@ namespace seepfail::coupling
                        problem.get_dof_handler().get_triangulation())
                        .get_boundary_points();
     const auto &r = staged.region; // x0, z0, x1, z1
-    if (r[2] <= box.first[0] || r[0] >= box.second[0] ||
-        r[3] <= box.first[1] || r[1] >= box.second[1])
+    if (r[2] <= box.first[0] || r[0] >= box.second[0] || r[3] <= box.first[1] ||
+        r[1] >= box.second[1])
       {
         std::ostringstream s;
-        s << "entry 'Staged/Region' = " << r[0] << "," << r[1] << " ; "
-          << r[2] << "," << r[3] << " lies outside the mesh ["
-          << box.first[0] << ", " << box.second[0] << "] x [" << box.first[1]
-          << ", " << box.second[1] << "] m";
+        s << "entry 'Staged/Region' = " << r[0] << "," << r[1] << " ; " << r[2]
+          << "," << r[3] << " lies outside the mesh [" << box.first[0] << ", "
+          << box.second[0] << "] x [" << box.first[1] << ", " << box.second[1]
+          << "] m";
         throw std::runtime_error(s.str());
       }
   }

@@ -150,6 +150,29 @@ namespace seepfail::fem
         }
     }
 
+    /// S_e and dS_e/dpsi [1/m] of soil @p s at its local @p nodes, where
+    /// psi is @p psi_local [m], in one call (vectorised for van Genuchten);
+    /// @p psi is the gathered heads' buffer.
+    template <typename SoilType, typename Nodes>
+    void
+    nodal_saturations(const SoilType      &s,
+                      const Nodes         &nodes,
+                      const double        *psi_local,
+                      std::vector<double> &psi,
+                      std::vector<double> &se,
+                      std::vector<double> &dse)
+    {
+      psi.resize(nodes.size());
+      se.resize(nodes.size());
+      dse.resize(nodes.size());
+      for (std::size_t r = 0; r < nodes.size(); ++r)
+        psi[r] = psi_local[nodes[r]];
+      s.model->effective_saturations(psi.data(),
+                                     se.data(),
+                                     dse.data(),
+                                     nodes.size());
+    }
+
     /// theta(psi^n) [-] of soil @p k (@p s) at the local node @p l, where
     /// psi^n is @p psi_n [m]; evaluated again only when psi^n changed.
     template <typename Cache, typename SoilType>
@@ -771,17 +794,7 @@ namespace seepfail::fem
           const Soil  &s     = soils[k];
           const double Ss    = s.specific_storage;
           const auto  &nodes = c.soil_nodes[k];
-          // S_e and dS_e/dpsi at all the soil's nodes in one call
-          // (vectorised for van Genuchten)
-          node_psi.resize(nodes.size());
-          node_se.resize(nodes.size());
-          node_dse.resize(nodes.size());
-          for (std::size_t r = 0; r < nodes.size(); ++r)
-            node_psi[r] = psi_a[nodes[r]];
-          s.model->effective_saturations(node_psi.data(),
-                                         node_se.data(),
-                                         node_dse.data(),
-                                         nodes.size());
+          nodal_saturations(s, nodes, psi_a, node_psi, node_se, node_dse);
           for (std::size_t r = 0; r < nodes.size(); ++r)
             {
               const unsigned int l    = nodes[r];
@@ -1020,15 +1033,7 @@ namespace seepfail::fem
       {
         const Soil &s     = soils[k];
         const auto &nodes = c.soil_nodes[k];
-        node_psi.resize(nodes.size());
-        node_se.resize(nodes.size());
-        node_dse.resize(nodes.size());
-        for (std::size_t r = 0; r < nodes.size(); ++r)
-          node_psi[r] = psi_a[nodes[r]];
-        s.model->effective_saturations(node_psi.data(),
-                                       node_se.data(),
-                                       node_dse.data(),
-                                       nodes.size());
+        nodal_saturations(s, nodes, psi_a, node_psi, node_se, node_dse);
         for (std::size_t r = 0; r < nodes.size(); ++r)
           {
             const unsigned int l    = nodes[r];
@@ -1043,11 +1048,11 @@ namespace seepfail::fem
             // dt is small (the sheet-pile tank from a 1 ms first step: the
             // change fell by 0.89 per iteration, 50 iterations left 4e-6 m
             // and the step shrank to the minimum; 3 iterations without it).
-            const bool saturated = psi_a[l] >= 0 && psi_n[l] >= 0;
-            const double C =
-              saturated ? (s.theta_s - s.theta_r) * node_dse[r]
-                        : std::max((s.theta_s - s.theta_r) * node_dse[r],
-                                   parameters.solver.min_capacity);
+            const bool   saturated = psi_a[l] >= 0 && psi_n[l] >= 0;
+            const double C         = saturated
+                                       ? (s.theta_s - s.theta_r) * node_dse[r]
+                                       : std::max((s.theta_s - s.theta_r) * node_dse[r],
+                                          parameters.solver.min_capacity);
             const double th = s.theta_r + (s.theta_s - s.theta_r) * node_se[r];
             const double SS = s.specific_storage * th / s.theta_s;
             c.storage_slope[k][l] = C + SS; // the diagonal

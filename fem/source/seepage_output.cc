@@ -430,8 +430,8 @@ namespace seepfail::fem
       }
     for (std::size_t l = 0; l < post.line_probes.size(); ++l)
       {
-        const auto        &lp = post.line_probes[l];
-        const unsigned int n  = static_cast<unsigned int>(lp.back());
+        const auto        &lp  = post.line_probes[l];
+        const unsigned int n   = static_cast<unsigned int>(lp.back());
         bool               any = false;
         for (unsigned int k = 0; k < n && !any; ++k)
           {
@@ -459,8 +459,8 @@ namespace seepfail::fem
               fail("Terzaghi prism",
                    "the prism's base at the pile tip (depth " +
                      std::to_string(D) + " m below the ground level " +
-                     std::to_string(post.ground_level) + " m, from x = " +
-                     std::to_string(post.pile_x) + " m to " +
+                     std::to_string(post.ground_level) +
+                     " m, from x = " + std::to_string(post.pile_x) + " m to " +
                      std::to_string(post.pile_x + post.prism_side * 0.5 * D) +
                      " m) leaves the mesh at " + text(p) +
                      ": check Sheet pile x, Ground level, Penetration depth "

@@ -109,20 +109,20 @@ namespace seepfail::sph
             // box filled to a level may: its partial row is spread).
             for (unsigned d = 0; d < c.dim && !f.level_top; ++d)
               {
-                const double k = std::ceil(
-                  (f.box.lower[d] - c.domain.lower[d]) / c.dp - 0.5);
+                const double k =
+                  std::ceil((f.box.lower[d] - c.domain.lower[d]) / c.dp - 0.5);
                 bool spans = false;
                 for (const double kk : {k - 1, k})
                   {
                     // the same rounding as build_particles()
                     const double x = c.domain.lower[d] + (kk + 0.5) * c.dp;
-                    spans = spans || (x >= f.box.lower[d] && x <= f.box.upper[d]);
+                    spans =
+                      spans || (x >= f.box.lower[d] && x <= f.box.upper[d]);
                   }
                 if (!spans)
                   {
                     std::ostringstream s;
-                    s << "the " << f.phase << " box "
-                      << box_text(f.box, c.dim)
+                    s << "the " << f.phase << " box " << box_text(f.box, c.dim)
                       << " holds no lattice site at dp = " << c.dp
                       << " m (the sites lie at the domain's lower corner + "
                          "(k + 1/2) dp): lower 'Particle spacing' or widen "

@@ -505,8 +505,8 @@ namespace seepfail::sph
               // head above the FEM's.
               bool at_rest;
               if constexpr (with_soil)
-                at_rest = layer_class[j] == 2 ||
-                          (soil_i != 0 && layer_class[j] == 3);
+                at_rest =
+                  layer_class[j] == 2 || (soil_i != 0 && layer_class[j] == 3);
               else
                 at_rest = ps.kind[j] == ParticleKind::wall;
               const Vec<dim> vij = at_rest ? vi : Vec<dim>(vi - ps.v[j]);
@@ -753,9 +753,9 @@ namespace seepfail::sph
             else
               {
                 const double r = std::sqrt(r2);
-                F = r > 1e-12 * hij
-                      ? alpha * inv_h * K::shape_derivative(r * inv_h) / r
-                      : 0.0;
+                F              = r > 1e-12 * hij
+                                   ? alpha * inv_h * K::shape_derivative(r * inv_h) / r
+                                   : 0.0;
               }
             const Vec<dim> grad = F * rij;
             const double   h2   = hij * hij;
@@ -795,13 +795,11 @@ namespace seepfail::sph
                       acc +=
                         SurfaceTensionNugentPosch2000::factor(cohi, mj) * grad;
                     if (eps_xsph > 0)
-                      xsph += XsphMonaghan1989::factor(eps_xsph,
-                                                       mj,
-                                                       rho_mean,
-                                                       alpha *
-                                                         K::shape(
-                                                           std::sqrt(r2) *
-                                                           inv_h)) *
+                      xsph += XsphMonaghan1989::factor(
+                                eps_xsph,
+                                mj,
+                                rho_mean,
+                                alpha * K::shape(std::sqrt(r2) * inv_h)) *
                               vij;
                   }
               }

@@ -103,11 +103,11 @@ TEST(SeepfailCommand, CheckRefusesAProbeOffTheMesh)
                    "apps/cases/sheet_pile_tank.prm");
   std::stringstream text;
   text << in.rdbuf();
-  std::string t = std::regex_replace(
-    text.str(),
-    std::regex("\\.\\./\\.\\./meshes"),
-    (fs::path(SEEPFAIL_SOURCE_DIR) / "meshes").string());
-  t = std::regex_replace(t,
+  std::string t =
+    std::regex_replace(text.str(),
+                       std::regex("\\.\\./\\.\\./meshes"),
+                       (fs::path(SEEPFAIL_SOURCE_DIR) / "meshes").string());
+  t               = std::regex_replace(t,
                          std::regex("set Point probes = [^\n]*"),
                          "set Point probes = 0.01, -0.05; 3, 3");
   const auto file = write_case("probe_off.prm", t);

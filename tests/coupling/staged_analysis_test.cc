@@ -1364,7 +1364,7 @@ TEST(StagedCaseFile, BadStagedEntriesAreNamed)
 // region "smaller than 4 particle spacings").
 TEST(StagedCaseFile, ARegionOffTheMeshIsRefusedBeforeTheFemRuns)
 {
-  const auto c = staged_case([](std::string t) {
+  const auto     c   = staged_case([](std::string t) {
     return std::regex_replace(t,
                               std::regex("set Buffer                  = 0.1"),
                               "set Buffer = 0.1\n  set Region = 5,5 ; 6,6");

@@ -61,7 +61,7 @@ TEST(CaseDescription, RejectsTooFewWallLayersForTheKernelSupport)
 // hung placing them).
 TEST(CaseDescription, RejectsASpacingWithTooManyLatticeSites)
 {
-  auto c = dam_break_2d(0.05715, 1e-7);
+  auto       c = dam_break_2d(0.05715, 1e-7);
   const auto m = message_of(c);
   EXPECT_NE(m.find("Particle spacing"), std::string::npos) << m;
   EXPECT_NE(m.find("lattice sites"), std::string::npos) << m;
