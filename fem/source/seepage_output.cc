@@ -448,24 +448,33 @@ namespace seepfail::fem
     if (post.prism)
       {
         // The prism D x D/2 beside the pile (Terzaghi 1943): its base at
-        // the pile's tip and its centre must lie in the soil.
+        // the pile's tip and its centre (the soil of i_cr) must lie in the
+        // mesh.
         const double D = post.penetration, zb = post.ground_level - D;
+        std::vector<Point<dim>> points;
         for (const double f : {0.02, 0.5, 0.98})
           {
             Point<dim> p;
             p[0]       = post.pile_x + post.prism_side * f * 0.5 * D;
             p[dim - 1] = zb;
-            if (!inside(p))
-              fail("Terzaghi prism",
-                   "the prism's base at the pile tip (depth " +
-                     std::to_string(D) + " m below the ground level " +
-                     std::to_string(post.ground_level) +
-                     " m, from x = " + std::to_string(post.pile_x) + " m to " +
-                     std::to_string(post.pile_x + post.prism_side * 0.5 * D) +
-                     " m) leaves the mesh at " + text(p) +
-                     ": check Sheet pile x, Ground level, Penetration depth "
-                     "and Downstream side");
+            points.push_back(p);
           }
+        Point<dim> centre;
+        centre[0]       = post.pile_x + post.prism_side * 0.25 * D;
+        centre[dim - 1] = post.ground_level - 0.5 * D;
+        points.push_back(centre);
+        for (const auto &p : points)
+          if (!inside(p))
+            {
+              std::ostringstream s;
+              s << "the prism of depth " << D << " m below the ground level "
+                << post.ground_level << " m, from x = " << post.pile_x
+                << " m to " << post.pile_x + post.prism_side * 0.5 * D
+                << " m, leaves the mesh at " << text(p)
+                << ": check Sheet pile x, Ground level, Penetration depth "
+                   "and Downstream side";
+              fail("Terzaghi prism", s.str());
+            }
       }
   }
 
@@ -475,9 +484,8 @@ namespace seepfail::fem
   {
     PrismResult        r;
     const double       D = post.penetration, zb = post.ground_level - D;
-    const unsigned int n     = 41;
-    double             sum   = 0;
-    unsigned int       found = 0;
+    const unsigned int n   = 41;
+    double             sum = 0;
     for (unsigned int k = 0; k < n; ++k)
       {
         // base of the prism, from just off the pile to D/2 downstream
@@ -492,7 +500,6 @@ namespace seepfail::fem
           {
             const double w = (k == 0 || k == n - 1) ? 0.5 : 1.0;
             sum += w * (psi + zb - post.tailwater_head);
-            found += (k == 0 || k == n - 1) ? 0 : 1;
           }
       }
     r.mean_excess_head = sum / (n - 1);
@@ -509,7 +516,6 @@ namespace seepfail::fem
                                  ? r.critical_gradient * D / r.mean_excess_head
                                  : std::numeric_limits<double>::infinity();
     r.safety_factor_friction = r.safety_factor * (1 + post.k0 * post.tan_phi);
-    (void)found;
     return r;
   }
 
