@@ -146,7 +146,19 @@ namespace seepfail::coupling
                         Double(0.0),
                         "Nugent-Posch cohesion a (P3 eq. 3.2.1) between "
                         "particles of this phase [Pa m^6/kg^2]; the seed "
-                        "uses a = 1 for air.");
+                        "uses a = 1 for air.  With the pressure's kernel "
+                        "the fluid's pressure cancels it: it gives no "
+                        "surface tension (use 'Surface tension').");
+      prm.declare_entry("Surface tension",
+                        "0",
+                        Double(0.0),
+                        "Tension sigma of this phase's interface with the "
+                        "other fluid phase [N/m] (a surface stress, Hu & "
+                        "Adams 2006; the interface's tension is the sum of "
+                        "the two phases' entries): 0.0728 for water against "
+                        "air at 20 C.  Not with a soil (its capillarity is "
+                        "'Soil/Suction'); a free surface without air "
+                        "particles gets none.");
       prm.declare_entry(
         "Soil drag factor",
         soil_drag,
@@ -173,6 +185,7 @@ namespace seepfail::coupling
       p.reference_pressure = prm.get_double("Reference pressure");
       p.viscosity          = prm.get_double("Viscosity");
       p.cohesion           = prm.get_double("Cohesion");
+      p.surface_tension    = prm.get_double("Surface tension");
       p.soil_drag_factor   = prm.get_double("Soil drag factor");
       // The water's drag is the soil's conductivity (SPH/Soil); a factor
       // would rescale it behind the user's back.

@@ -9,6 +9,7 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <cctype>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -206,6 +207,21 @@ namespace seepfail::sph
       std::any_of(c.phases.begin(), c.phases.end(), [](const auto &ph) {
         return ph.is_soil();
       });
+    // The surface stress (surface_tension.cc) acts between fluid phases
+    // wherever they meet, also in the pores, where the capillarity of the
+    // grains is the soil's suction model (P3 2.8) instead.
+    for (const auto &ph : c.phases)
+      if (soil_case && !ph.is_soil() && ph.surface_tension > 0)
+        {
+          std::string where = ph.name;
+          if (!where.empty())
+            where[0] = char(std::toupper(where[0]));
+          bad(where + "/Surface tension",
+              std::to_string(ph.surface_tension) +
+                " N/m in a case with a soil: not available (the "
+                "capillarity in the pores is the soil's suction, 'Soil/"
+                "Suction'); set it to 0");
+        }
     for (const auto &b : c.pressure_boundaries)
       {
         if (b.feeds_soil && !soil_case)

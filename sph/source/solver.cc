@@ -65,6 +65,12 @@ namespace seepfail::sph
         soil_phase.push_back(ph.is_soil() ? 1 : 0);
         soil_models.emplace_back(ph.is_soil() ? ph.soil : SoilParameters{});
         has_soil = has_soil || ph.is_soil();
+        if (!(ph.surface_tension >= 0) || !std::isfinite(ph.surface_tension))
+          throw std::invalid_argument("SPH: phase '" + ph.name +
+                                      "': the surface tension must be a "
+                                      "finite number >= 0 N/m");
+        has_surface_tension =
+          has_surface_tension || (!ph.is_soil() && ph.surface_tension > 0);
       }
     // Suction: the pore water holds tension down to the capillary pressure
     // p_c = -rho_w g h_c (P3 eq. 2.8.1, at n0), so walls extrapolate it down
@@ -80,6 +86,10 @@ namespace seepfail::sph
                                     w.rho0 * standard_gravity *
                                       capillary_height(s.grain_size, e));
           }
+    if (has_soil && has_surface_tension)
+      throw std::invalid_argument(
+        "SPH: a surface tension is not available with a soil phase (the "
+        "capillarity in the pores is the soil's suction)");
     if (has_soil && prm.variable_smoothing_length)
       throw std::invalid_argument(
         "SPH: a variable smoothing length is not available with a soil "
@@ -157,6 +167,8 @@ namespace seepfail::sph
       fluid_interactions<true, false>();
     else
       fluid_interactions<false, false>();
+    if (has_surface_tension)
+      surface_tension();
   }
 
   template <int dim>

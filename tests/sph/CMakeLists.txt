@@ -43,3 +43,5 @@ seepfail_add_test(test_sph_crest_monitor LABEL unit
   SOURCES crest_monitor_test.cc LIBRARIES seepfail_sph)
 seepfail_add_test(test_sph_dike_overflow LABEL validation THREADS 2
   SOURCES dike_overflow_test.cc LIBRARIES seepfail_coupling)
+seepfail_add_test(test_sph_surface_tension LABEL validation THREADS 2
+  SOURCES surface_tension_test.cc LIBRARIES seepfail_sph)

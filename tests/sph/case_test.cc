@@ -98,6 +98,20 @@ TEST(CaseDescription, RejectsAFillThatHoldsNoLatticeSite)
   EXPECT_GT(build_particles<2>(c).size(), 0u);
 }
 
+// A surface tension acts between fluid phases wherever they meet, also in
+// the pores, where the soil's suction models capillarity instead: refused
+// in a case with a soil, naming the entry; accepted without one.
+TEST(CaseDescription, RejectsASurfaceTensionInACaseWithASoil)
+{
+  auto c                      = dam_break_2d(0.05715, 0.05715 / 10);
+  c.phases[0].surface_tension = 0.0728;
+  EXPECT_EQ(message_of(c), "");
+  c.phases.push_back(soil(1e-4));
+  const auto m = message_of(c);
+  EXPECT_NE(m.find("Water/Surface tension"), std::string::npos) << m;
+  EXPECT_NE(m.find("Soil/Suction"), std::string::npos) << m;
+}
+
 TEST(Geometry, WallNormalsPointIntoTheTankAndDepthsAreHalfSpacings)
 {
   const auto c  = dam_break_2d(0.05715, 0.05715 / 10);

@@ -28,18 +28,20 @@ namespace
     FillRegion w;
     w.box = Box{{0.1, 0.1, 0}, {0.2, 0.2, 0}};
     FillRegion a;
-    a.phase                 = "air";
-    a.shape                 = FillRegion::Shape::sphere;
-    a.centre                = {0.15, 0.15, 0};
-    a.radius                = 0.02;
-    c.fills                 = {w, a};
-    c.phases[0].cohesion    = 1e-6;
-    c.numerics.xsph_epsilon = 0.3;
+    a.phase                     = "air";
+    a.shape                     = FillRegion::Shape::sphere;
+    a.centre                    = {0.15, 0.15, 0};
+    a.radius                    = 0.02;
+    c.fills                     = {w, a};
+    c.phases[0].cohesion        = 1e-6;
+    c.phases[0].surface_tension = 0.0728; // the surface stress, pairwise
+    c.numerics.xsph_epsilon     = 0.3;
     return c;
   }
 } // namespace
 
-// Pair forces are antisymmetric (P3 eqs. 2.3.14-2.3.19, 3.2.1), so in a box
+// Pair forces are antisymmetric (P3 eqs. 2.3.14-2.3.19, 3.2.1, and the
+// surface stress of surface_tension.cc), so in a box
 // without gravity and walls the total momentum stays at its initial value to
 // round-off; masses never change (Lagrangian particles, P3 2.3).
 TEST(Conservation, MomentumToRoundOffAndMassExactPerPhaseWithoutWalls)

@@ -118,6 +118,10 @@ namespace seepfail::sph
     double      reference_pressure = 1.0e5;  ///< gas p0 [Pa] (ideal gas only)
     double      viscosity          = 1.0e-3; ///< dynamic viscosity mu [Pa s]
     double      cohesion           = 0.0;    ///< Nugent-Posch a [Pa m^6/kg^2]
+    /** Tension of this phase's interface with the other fluid phases
+     *  [N/m]; an interface carries the sum of its two phases' entries
+     *  (surface_tension.cc).  0.0728 N/m for water against air at 20 C. */
+    double surface_tension = 0.0;
     /** Pore fluids only: the drag of this phase with a soil skeleton as a
      *  multiple of the water's n^2 rho_w g / k (P3 eqs. 2.5.1-2.5.2).
      *  Darcy's law with the skeleton's intrinsic permeability
@@ -253,7 +257,10 @@ namespace seepfail::sph
    *        \f$ (d\mathbf{v}_i/dt)_a = 2a \sum_j m_j \nabla_i W_{ij} \f$
    *        between particles of the same phase (a in Pa m^6/kg^2), an
    *        attraction that acts only where the neighbourhood is incomplete:
-   *        at interfaces and free surfaces.
+   *        at interfaces and free surfaces.  It has the form of the
+   *        pressure term at a uniform pressure \f$ a\rho^2 \f$, which the
+   *        fluid builds, so the two cancel and no surface tension results
+   *        (surface_tension.cc, which gives one as a surface stress).
    */
   struct SurfaceTensionNugentPosch2000
   {

@@ -446,6 +446,12 @@ namespace seepfail::sph
     void
     capillary_suction();
     ///@}
+    /** Surface tension between fluid phases as a surface stress (Hu &
+     *  Adams 2006; surface_tension.cc); adds to the accelerations of
+     *  fluid_interactions().  Run only when a phase has a surface
+     *  tension. */
+    void
+    surface_tension();
     void
     check_state(const char *stage) const;
     void
@@ -583,6 +589,10 @@ namespace seepfail::sph
     std::vector<Vec<dim>>          kick_scratch;    ///< new velocities [m/s]
     std::vector<Tensor3>           stress_scratch;  ///< filtered stress [Pa]
     bool has_suction = false; ///< a soil phase with suction exists
+    /** A phase has a surface tension (surface_tension()). */
+    bool has_surface_tension = false;
+    /** Per particle: the surface stress Pi of surface_tension() [Pa]. */
+    std::vector<Eigen::Matrix<double, dim, dim>> surface_stress;
     /** Tension the wall pressure may extrapolate (suction only) [Pa]. */
     double wall_tension = 0;
     /** Per pore-water particle: the capillary force on it over its pore
