@@ -77,6 +77,18 @@ namespace
     return 0;
   }
 
+  /** The message of a case's input error, with the file's name (the mesh
+   *  checks name only the entry). */
+  std::string
+  input_error_message(const std::string &file, const std::exception &e)
+  {
+    std::string m = coupling::message_of(e);
+    if (m.find(std::filesystem::path(file).filename().string()) ==
+        std::string::npos)
+      m = file + ": " + m;
+    return m;
+  }
+
   int
   command_check(const std::string &file)
   {
@@ -91,11 +103,7 @@ namespace
       }
     catch (const std::exception &e)
       {
-        std::string m = coupling::message_of(e);
-        if (m.find(std::filesystem::path(file).filename().string()) ==
-            std::string::npos)
-          m = file + ": " + m; // the mesh checks name only the entry
-        report_error(MPI_COMM_WORLD, m);
+        report_error(MPI_COMM_WORLD, input_error_message(file, e));
         return exit_bad_input;
       }
   }
@@ -353,14 +361,19 @@ namespace
   {
     const MPI_Comm comm = MPI_COMM_WORLD;
     // Parse and validate everything before touching the output folder.
+    // What only the mesh can tell (probes, prisms, a staged region off the
+    // mesh) is checked here too, so that such input leaves no output
+    // folder behind either (it reads the mesh once more: about 1 s for the
+    // shipped cases).
     std::unique_ptr<coupling::Case> c;
     try
       {
         c = std::make_unique<coupling::Case>(file);
+        coupling::check_case_geometry(*c, comm);
       }
     catch (const std::exception &e)
       {
-        report_error(comm, coupling::message_of(e));
+        report_error(comm, input_error_message(file, e));
         return exit_bad_input;
       }
     if (output.empty())

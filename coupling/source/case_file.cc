@@ -6,6 +6,9 @@
 
 #include <deal.II/base/exceptions.h>
 
+#include <boost/property_tree/json_parser.hpp>
+#include <boost/property_tree/ptree.hpp>
+
 #include <algorithm>
 #include <fstream>
 #include <functional>
@@ -339,6 +342,50 @@ namespace seepfail::coupling
     }
   } // namespace
 
+  namespace
+  {
+    /**
+     * A JSON case made ready for ParameterHandler::parse_input_from_json:
+     * arrays are refused, naming the entry or subsection, and each '_' in
+     * an entry's or subsection's name is written "_5f".  deal.II reads the
+     * names as its internal, mangled form, in which '_' starts a two-digit
+     * hex escape, so that "I_ss", as `seepfail params --format json`
+     * writes it, became a broken name ("You can't ask for entry <I").
+     */
+    void
+    prepare_json(boost::property_tree::ptree &node, const std::string &path)
+    {
+      static const std::vector<std::string> description{"value",
+                                                        "default_value",
+                                                        "documentation",
+                                                        "pattern",
+                                                        "pattern_description",
+                                                        "actions"};
+      const bool entry = node.find("value") != node.not_found();
+      boost::property_tree::ptree prepared;
+      for (auto &[key, child] : node)
+        {
+          if (key.empty())
+            throw CaseError(
+              "'" + (path.empty() ? std::string("the top level") : path) +
+              "' is a JSON array: give a subsection as an object of its "
+              "entries and subsections, an entry as a string or as "
+              "{\"value\": \"...\"}");
+          const bool keep =
+            entry && std::find(description.begin(), description.end(), key) !=
+                       description.end();
+          const std::string name = path.empty() ? key : path + "/" + key;
+          if (!keep)
+            prepare_json(child, name);
+          prepared.push_back(
+            {keep ? key : std::regex_replace(key, std::regex("_"), "_5f"),
+             child});
+        }
+      prepared.data() = node.data();
+      node.swap(prepared);
+    }
+  } // namespace
+
   Case::Case(const std::filesystem::path &file)
       : case_file(file)
   {
@@ -354,8 +401,21 @@ namespace seepfail::coupling
       {
         if (file.extension() == ".json")
           {
-            std::ifstream in(file);
-            prm.parse_input_from_json(in);
+            boost::property_tree::ptree tree;
+            try
+              {
+                std::ifstream in(file);
+                boost::property_tree::read_json(in, tree);
+              }
+            catch (const boost::property_tree::json_parser_error &e)
+              {
+                throw CaseError(where + ": line " + std::to_string(e.line()) +
+                                ": " + e.message() + " (not valid JSON)");
+              }
+            prepare_json(tree, "");
+            std::stringstream prepared;
+            boost::property_tree::write_json(prepared, tree, false);
+            prm.parse_input_from_json(prepared);
           }
         else
           prm.parse_input(file.string());

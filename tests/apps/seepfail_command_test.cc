@@ -96,7 +96,8 @@ TEST(SeepfailCommand, CheckNamesMisspeltSubsectionWithItsNeighbours)
   EXPECT_TRUE(contains(r.output, "'FEM/Linear solver'")) << r.output;
 }
 
-// `check` reads a FEM case's mesh: a point probe off it is bad input.
+// `check` and `run` read a FEM case's mesh: a point probe off it is bad
+// input (exit code 2, no output folder).
 TEST(SeepfailCommand, CheckRefusesAProbeOffTheMesh)
 {
   std::ifstream     in(fs::path(SEEPFAIL_SOURCE_DIR) /
@@ -120,6 +121,13 @@ TEST(SeepfailCommand, CheckRefusesAProbeOffTheMesh)
   EXPECT_TRUE(contains(r.output, "probe_off.prm")) << r.output;
   EXPECT_TRUE(contains(r.output, "Point probes")) << r.output;
   EXPECT_TRUE(contains(r.output, "outside the mesh")) << r.output;
+  // `run` refuses it the same way, before it makes the output folder.
+  const auto out = file.parent_path() / "probe_off_results";
+  fs::remove_all(out);
+  const auto run = seepfail("run " + file.string() + " -o " + out.string());
+  EXPECT_EQ(run.exit_code, 2) << run.output;
+  EXPECT_TRUE(contains(run.output, "Point probes")) << run.output;
+  EXPECT_FALSE(fs::exists(out)) << run.output;
 }
 
 TEST(SeepfailCommand, CheckRejectsValueOutsideItsPattern)
@@ -171,6 +179,39 @@ TEST(SeepfailCommand, ParamsPrintsDocumentationAllowedValuesAndDefaults)
   const auto j = seepfail("params --format json");
   EXPECT_EQ(j.exit_code, 0);
   EXPECT_TRUE(contains(j.output, "\"documentation\""));
+}
+
+// The JSON that `seepfail params --format json` writes is a case file
+// (README, Case files): read back, with Analysis = sph, it passes `check`.
+// Names with '_' (Air bubbles/I_ss) had broken deal.II's reading ("You
+// can't ask for entry <I").  A JSON array is refused, naming where; a
+// syntax error names its line.
+TEST(SeepfailCommand, ParamsJsonReadsBackAndArraysAreNamed)
+{
+  const auto j = seepfail("params --format json");
+  ASSERT_EQ(j.exit_code, 0);
+  ASSERT_TRUE(contains(j.output, "\"I_ss\"")) << j.output.substr(0, 200);
+  const std::string sph =
+    std::regex_replace(j.output,
+                       std::regex("\"Analysis\": \\{\\s*\"value\": \"fem\""),
+                       "\"Analysis\": {\"value\": \"sph\"",
+                       std::regex_constants::format_first_only);
+  ASSERT_NE(sph, j.output);
+  const auto back = seepfail("check " + write_case("all.json", sph).string());
+  EXPECT_EQ(back.exit_code, 0) << back.output;
+  const auto arr = seepfail(
+    "check " +
+    write_case("array.json", R"({"Analysis": {"value": "sph"}, "SPH": [1, 2]})")
+      .string());
+  EXPECT_EQ(arr.exit_code, 2) << arr.output;
+  EXPECT_TRUE(contains(arr.output, "'SPH' is a JSON array")) << arr.output;
+  EXPECT_TRUE(contains(arr.output, "array.json")) << arr.output;
+  const auto syntax = seepfail(
+    "check " +
+    write_case("syntax.json", "{\"Analysis\": {\"value\": \"sph\"},\n oops}")
+      .string());
+  EXPECT_EQ(syntax.exit_code, 2) << syntax.output;
+  EXPECT_TRUE(contains(syntax.output, "syntax.json: line 2")) << syntax.output;
 }
 
 TEST(SeepfailCommand, UnknownSubcommandIsBadInput)
