@@ -207,6 +207,48 @@ namespace seepfail::sph
       std::any_of(c.phases.begin(), c.phases.end(), [](const auto &ph) {
         return ph.is_soil();
       });
+    {
+      // A weakly compressible fluid needs a sound speed of about ten times
+      // its largest flow speed (P3 2.4, Monaghan 1994); one below the free
+      // fall over the domain's height gives a Mach number above 1 and a
+      // run whose pressures mean nothing (Speed of sound = 0.001 m/s in the
+      // dam break had passed the check).
+      double g2 = 0, fall = 0;
+      for (unsigned d = 0; d < c.dim; ++d)
+        g2 += c.gravity[d] * c.gravity[d];
+      for (unsigned d = 0; g2 > 0 && d < c.dim; ++d)
+        fall += std::abs(c.gravity[d]) / std::sqrt(g2) *
+                (c.domain.upper[d] - c.domain.lower[d]);
+      const double v_fall = std::sqrt(2.0 * std::sqrt(g2) * fall);
+      const auto   used   = [&](const std::string &name) {
+        return std::any_of(c.fills.begin(),
+                           c.fills.end(),
+                           [&](const auto &f) { return f.phase == name; }) ||
+               std::any_of(c.pressure_boundaries.begin(),
+                           c.pressure_boundaries.end(),
+                           [&](const auto &b) { return b.phase == name; }) ||
+               std::any_of(c.rainfalls.begin(),
+                           c.rainfalls.end(),
+                           [&](const auto &r) { return r.phase == name; });
+      };
+      for (const auto &ph : c.phases)
+        if (!ph.is_soil() && used(ph.name) && ph.sound_speed() < v_fall)
+          {
+            std::string where = ph.name;
+            if (!where.empty())
+              where[0] = char(std::toupper(where[0]));
+            std::ostringstream s;
+            s << "the sound speed " << ph.sound_speed()
+              << " m/s is below the free-fall speed sqrt(2 g H) = " << v_fall
+              << " m/s over the domain's height H = " << fall
+              << " m: a weakly compressible fluid needs about 10 times its "
+                 "largest flow speed";
+            bad(where + (ph.model == PhaseModel::ideal_gas
+                           ? "/Reference pressure"
+                           : "/Speed of sound"),
+                s.str());
+          }
+    }
     // The surface stress (surface_tension.cc) acts between fluid phases
     // wherever they meet, also in the pores, where the capillarity of the
     // grains is the soil's suction model (P3 2.8) instead.

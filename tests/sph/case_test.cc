@@ -112,6 +112,31 @@ TEST(CaseDescription, RejectsASurfaceTensionInACaseWithASoil)
   EXPECT_NE(m.find("Soil/Suction"), std::string::npos) << m;
 }
 
+// A sound speed below the free fall over the domain's height (a Mach number
+// above 1) is refused, naming the entry; the air's follows from its
+// reference pressure.
+TEST(CaseDescription, RejectsASoundSpeedBelowTheFreeFallSpeed)
+{
+  auto c = dam_break_2d(0.05715, 0.05715 / 10); // H = 3a: 1.83 m/s
+  EXPECT_EQ(message_of(c), "");
+  c.phases[0].c0 = 1.5;
+  auto m         = message_of(c);
+  EXPECT_NE(m.find("Water/Speed of sound"), std::string::npos) << m;
+  EXPECT_NE(m.find("free-fall speed"), std::string::npos) << m;
+  c.gravity = {0, 0, 0}; // nothing falls
+  EXPECT_EQ(message_of(c), "");
+  c = dam_break_2d(0.05715, 0.05715 / 10);
+  c.phases.push_back(air(1.0)); // c = sqrt(1.403 / 1.207) = 1.08 m/s
+  FillRegion bubble;
+  bubble.phase  = "air";
+  bubble.shape  = FillRegion::Shape::sphere;
+  bubble.centre = {0.03, 0.03, 0};
+  bubble.radius = 0.01;
+  c.fills.push_back(bubble);
+  m = message_of(c);
+  EXPECT_NE(m.find("Air/Reference pressure"), std::string::npos) << m;
+}
+
 TEST(Geometry, WallNormalsPointIntoTheTankAndDepthsAreHalfSpacings)
 {
   const auto c  = dam_break_2d(0.05715, 0.05715 / 10);
