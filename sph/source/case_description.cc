@@ -30,6 +30,16 @@ namespace seepfail::sph
       throw std::runtime_error("SPH entry '" + entry + "': " + what);
     }
 
+    /** The case file's subsection of a phase: its name capitalised. */
+    std::string
+    phase_subsection(const PhaseProperties &ph)
+    {
+      std::string name = ph.name;
+      if (!name.empty())
+        name[0] = char(std::toupper(name[0]));
+      return name;
+    }
+
     std::string
     box_text(const Box &b, unsigned int dim)
     {
@@ -234,18 +244,15 @@ namespace seepfail::sph
       for (const auto &ph : c.phases)
         if (!ph.is_soil() && used(ph.name) && ph.sound_speed() < v_fall)
           {
-            std::string where = ph.name;
-            if (!where.empty())
-              where[0] = char(std::toupper(where[0]));
             std::ostringstream s;
             s << "the sound speed " << ph.sound_speed()
               << " m/s is below the free-fall speed sqrt(2 g H) = " << v_fall
               << " m/s over the domain's height H = " << fall
               << " m: a weakly compressible fluid needs about 10 times its "
                  "largest flow speed";
-            bad(where + (ph.model == PhaseModel::ideal_gas
-                           ? "/Reference pressure"
-                           : "/Speed of sound"),
+            bad(phase_subsection(ph) + (ph.model == PhaseModel::ideal_gas
+                                          ? "/Reference pressure"
+                                          : "/Speed of sound"),
                 s.str());
           }
     }
@@ -255,10 +262,7 @@ namespace seepfail::sph
     for (const auto &ph : c.phases)
       if (soil_case && !ph.is_soil() && ph.surface_tension > 0)
         {
-          std::string where = ph.name;
-          if (!where.empty())
-            where[0] = char(std::toupper(where[0]));
-          bad(where + "/Surface tension",
+          bad(phase_subsection(ph) + "/Surface tension",
               std::to_string(ph.surface_tension) +
                 " N/m in a case with a soil: not available (the "
                 "capillarity in the pores is the soil's suction, 'Soil/"
