@@ -256,6 +256,37 @@ namespace seepfail::sph
                 s.str());
           }
     }
+    {
+      // The capillary stress sigma |g| (I - n n) (surface_tension.cc) is a
+      // tension of up to about 0.45 sigma / dp along the interface; where
+      // the background pressure does not cover it the particles of the
+      // interface separate (tensile instability).  Measured on the drop of
+      // tests/sph/surface_tension_test.cc (sigma = 1 N/m, R = 10 mm): at
+      // dp = R/40 with 1 kPa the Young-Laplace jump was 69 % of sigma/R,
+      // with 4 kPa = sigma/dp 103 %.
+      unsigned fluids = 0;
+      double   sigma  = 0;
+      for (const auto &ph : c.phases)
+        if (!ph.is_soil())
+          {
+            fluids +=
+              std::any_of(c.fills.begin(), c.fills.end(), [&](const auto &f) {
+                return f.phase == ph.name;
+              });
+            sigma += ph.surface_tension;
+          }
+      if (fluids > 1 && sigma > 0 &&
+          c.numerics.background_pressure < sigma / c.dp)
+        {
+          std::ostringstream s;
+          s << c.numerics.background_pressure << " Pa with a surface tension "
+            << sigma << " N/m at dp = " << c.dp
+            << " m: it must be at least sigma / dp = " << sigma / c.dp
+            << " Pa, or the capillary stress pulls the interface's particles "
+               "apart";
+          bad("Numerics/Background pressure", s.str());
+        }
+    }
     // The surface stress (surface_tension.cc) acts between fluid phases
     // wherever they meet, also in the pores, where the capillarity of the
     // grains is the soil's suction model (P3 2.8) instead.

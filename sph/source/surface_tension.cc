@@ -39,10 +39,12 @@
 // drop by: measured on the drop of tests/sph/surface_tension_test.cc, the
 // Laplace jump 95 and 77 % of sigma / R at dp = R/10 and R/20 against 104
 // and 95 % with this form (the period, though, 8 and 2 % short against 13
-// and 10 %).  Either way the pressure must stay positive at the interface:
-// at a background pressure of 100 Pa against noise of 150 Pa the
-// interface's particles separated (a 13 % gap in number density) and the
-// jump fell to 54 % at R/20.
+// and 10 %; with 1 kPa of background pressure both).  Either way the
+// background pressure must cover the tension along the interface, up to
+// about 0.45 sigma / dp, and the noise: at 100 Pa the interface's
+// particles separated (a 13 % gap in number density) and the jump fell to
+// 54 % at R/20; at R/40, 69 % with 1 kPa and 103 % with sigma / dp = 4
+// kPa (validate() in case_description.cc asks for sigma / dp).
 //
 // sigma_i is the tension of the interface between i's phase and the
 // others: the sum of the two phases' entries, averaged over i's

@@ -115,6 +115,30 @@ TEST(CaseDescription, RejectsASurfaceTensionInACaseWithASoil)
 // A sound speed below the free fall over the domain's height (a Mach number
 // above 1) is refused, naming the entry; the air's follows from its
 // reference pressure.
+// Two fluid phases with a surface tension need a background pressure of at
+// least sigma / dp (case_description.cc: the tension along the interface).
+TEST(CaseDescription, RejectsABackgroundPressureBelowTheSurfaceTension)
+{
+  auto c = dam_break_2d(0.05715, 0.005); // sigma / dp = 200 Pa
+  c.phases.push_back(air(1e5));
+  FillRegion bubble;
+  bubble.phase  = "air";
+  bubble.shape  = FillRegion::Shape::sphere;
+  bubble.centre = {0.03, 0.03, 0};
+  bubble.radius = 0.01;
+  c.fills.push_back(bubble);
+  c.phases[0].surface_tension    = 1.0;
+  c.numerics.background_pressure = 100;
+  const auto m                   = message_of(c);
+  EXPECT_NE(m.find("Numerics/Background pressure"), std::string::npos) << m;
+  EXPECT_NE(m.find("sigma / dp = 200"), std::string::npos) << m;
+  c.numerics.background_pressure = 200;
+  EXPECT_EQ(message_of(c), "");
+  c.fills.pop_back(); // water alone: no interface to hold
+  c.numerics.background_pressure = 0;
+  EXPECT_EQ(message_of(c), "");
+}
+
 TEST(CaseDescription, RejectsASoundSpeedBelowTheFreeFallSpeed)
 {
   auto c = dam_break_2d(0.05715, 0.05715 / 10); // H = 3a: 1.83 m/s

@@ -19,11 +19,12 @@ namespace
    *  R / (1 + eps) (the area of the circle of radius R), in "outer" water
    *  of the same density filling a closed box [-3R, 3R]^2, without
    *  gravity; the interface's tension sigma is the inner phase's entry.
-   *  A background pressure of 1 kPa keeps the pressure positive where the
-   *  oscillation's noise (about 150 Pa at 100 Pa of background) would
-   *  pull it below zero: there the particles of the interface separated
-   *  (a 13 % gap in number density) and the Laplace jump fell to 54 % of
-   *  sigma/R at dp = R/20. */
+   *  The background pressure is sigma / dp, the least validate() accepts:
+   *  the capillary stress is a tension of up to about 0.45 sigma / dp
+   *  along the interface, and where the background pressure did not cover
+   *  it (and the oscillation's noise) the interface's particles separated
+   *  (100 Pa at dp = R/20: a 13 % gap in number density and 54 % of
+   *  sigma/R; 1 kPa at dp = R/40: 69 %). */
   CaseDescription
   drop_case(const double R, const double dp, const double sigma, double eps)
   {
@@ -35,7 +36,7 @@ namespace
     c.phases[1].name                      = "inner";
     c.phases[1].surface_tension           = sigma;
     c.numerics.hydrostatic_initialisation = false;
-    c.numerics.background_pressure        = 1000.0;
+    c.numerics.background_pressure        = sigma / dp; // see validate()
     c.numerics.av_alpha                   = 0.02;
     const double L                        = 3 * R;
     const double t                        = c.wall_layers * c.dp + 1e-9;
@@ -135,15 +136,14 @@ namespace
 // A drop of radius R = 10 mm with sigma = 1 N/m (sigma / R = 100 Pa),
 // ellipticity 5 %, at dp = R/10 and R/20.
 //  - Young-Laplace, 2D: p_in - p_out = sigma / R.  Measured 104.2 and
-//    95.5 Pa (the static drop, eps = 0 and 300 times water's viscosity:
-//    103.0 and 97.7 Pa).  Checked within 6 %.
+//    99.9 Pa (and 103.1 Pa at dp = R/40, 8.5 min, not run here).  Checked
+//    within 6 %.
 //  - Rayleigh (1879); Lamb (1932) art. 274: the 2D mode n of a drop in
 //    another fluid, omega^2 = n (n^2 - 1) sigma / ((rho_in + rho_out) R^3),
 //    n = 2: T = 0.1147 s.  Measured (twice the time between the first and
-//    the third time the drop is round) 0.0992 and 0.1035 s, -13.5 and
-//    -9.8 %: the SPH drop oscillates too fast, less so at the finer
-//    spacing (the colour function's band, 2h each side, is 26 % and 13 %
-//    of R).  Checked within 15 %, and closer at R/20.
+//    the third time the drop is round) 0.0992 and 0.1237 s, -13.5 and
+//    +7.9 % (at R/40 0.1171 s, +2.1 %).  Checked within 15 %, and closer
+//    at R/20.
 TEST(OscillatingDrop, LaplacePressureAndRayleighPeriod)
 {
   const double R = 0.01, rho = 1000, sigma = 1.0;
