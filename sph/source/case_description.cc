@@ -30,6 +30,21 @@ namespace seepfail::sph
       throw std::runtime_error("SPH entry '" + entry + "': " + what);
     }
 
+    /** Whether a fill, a pressure boundary or a rainfall uses a phase. */
+    bool
+    phase_in_use(const CaseDescription &c, const std::string &name)
+    {
+      return std::any_of(c.fills.begin(),
+                         c.fills.end(),
+                         [&](const auto &f) { return f.phase == name; }) ||
+             std::any_of(c.pressure_boundaries.begin(),
+                         c.pressure_boundaries.end(),
+                         [&](const auto &b) { return b.phase == name; }) ||
+             std::any_of(c.rainfalls.begin(),
+                         c.rainfalls.end(),
+                         [&](const auto &r) { return r.phase == name; });
+    }
+
     /** The case file's subsection of a phase: its name capitalised. */
     std::string
     phase_subsection(const PhaseProperties &ph)
@@ -230,19 +245,9 @@ namespace seepfail::sph
         fall += std::abs(c.gravity[d]) / std::sqrt(g2) *
                 (c.domain.upper[d] - c.domain.lower[d]);
       const double v_fall = std::sqrt(2.0 * std::sqrt(g2) * fall);
-      const auto   used   = [&](const std::string &name) {
-        return std::any_of(c.fills.begin(),
-                           c.fills.end(),
-                           [&](const auto &f) { return f.phase == name; }) ||
-               std::any_of(c.pressure_boundaries.begin(),
-                           c.pressure_boundaries.end(),
-                           [&](const auto &b) { return b.phase == name; }) ||
-               std::any_of(c.rainfalls.begin(),
-                           c.rainfalls.end(),
-                           [&](const auto &r) { return r.phase == name; });
-      };
       for (const auto &ph : c.phases)
-        if (!ph.is_soil() && used(ph.name) && ph.sound_speed() < v_fall)
+        if (!ph.is_soil() && phase_in_use(c, ph.name) &&
+            ph.sound_speed() < v_fall)
           {
             std::ostringstream s;
             s << "the sound speed " << ph.sound_speed()
@@ -269,10 +274,7 @@ namespace seepfail::sph
       for (const auto &ph : c.phases)
         if (!ph.is_soil())
           {
-            fluids +=
-              std::any_of(c.fills.begin(), c.fills.end(), [&](const auto &f) {
-                return f.phase == ph.name;
-              });
+            fluids += phase_in_use(c, ph.name);
             sigma += ph.surface_tension;
           }
       if (fluids > 1 && sigma > 0 &&

@@ -26,6 +26,19 @@ namespace
       }
     return "";
   }
+
+  /** An air bubble of radius 10 mm at (0.03, 0.03) m, in the dam break's
+   *  column. */
+  FillRegion
+  air_bubble()
+  {
+    FillRegion b;
+    b.phase  = "air";
+    b.shape  = FillRegion::Shape::sphere;
+    b.centre = {0.03, 0.03, 0};
+    b.radius = 0.01;
+    return b;
+  }
 } // namespace
 
 TEST(CaseDescription, RejectsAFillBoxOutsideTheDomainNamingTheEntry)
@@ -121,12 +134,7 @@ TEST(CaseDescription, RejectsABackgroundPressureBelowTheSurfaceTension)
 {
   auto c = dam_break_2d(0.05715, 0.005); // sigma / dp = 200 Pa
   c.phases.push_back(air(1e5));
-  FillRegion bubble;
-  bubble.phase  = "air";
-  bubble.shape  = FillRegion::Shape::sphere;
-  bubble.centre = {0.03, 0.03, 0};
-  bubble.radius = 0.01;
-  c.fills.push_back(bubble);
+  c.fills.push_back(air_bubble());
   c.phases[0].surface_tension    = 1.0;
   c.numerics.background_pressure = 100;
   const auto m                   = message_of(c);
@@ -151,12 +159,7 @@ TEST(CaseDescription, RejectsASoundSpeedBelowTheFreeFallSpeed)
   EXPECT_EQ(message_of(c), "");
   c = dam_break_2d(0.05715, 0.05715 / 10);
   c.phases.push_back(air(1.0)); // c = sqrt(1.403 / 1.207) = 1.08 m/s
-  FillRegion bubble;
-  bubble.phase  = "air";
-  bubble.shape  = FillRegion::Shape::sphere;
-  bubble.centre = {0.03, 0.03, 0};
-  bubble.radius = 0.01;
-  c.fills.push_back(bubble);
+  c.fills.push_back(air_bubble());
   m = message_of(c);
   EXPECT_NE(m.find("Air/Reference pressure"), std::string::npos) << m;
 }
