@@ -345,15 +345,22 @@ namespace seepfail::coupling
   namespace
   {
     /**
-     * A JSON case made ready for ParameterHandler::parse_input_from_json:
-     * arrays are refused, naming the entry or subsection, and each '_' in
-     * an entry's or subsection's name is written "_5f".  deal.II reads the
-     * names as its internal, mangled form, in which '_' starts a two-digit
-     * hex escape, so that "I_ss", as `seepfail params --format json`
-     * writes it, became a broken name ("You can't ask for entry <I").
+     * Sets the entries of a JSON case (@p node, the subsection at @p path)
+     * in @p prm, checked against the declared tree @p declared, so that
+     * each mistake names the entry or subsection by its path: an entry is
+     * a string, number or boolean, or an object {"value": ...} (the form
+     * `seepfail params --format json` writes, whose "default_value",
+     * "documentation", "pattern", "pattern_description" and "actions" are
+     * ignored); a subsection is an object of its entries and subsections.
+     * deal.II's own JSON reader names neither the entry of a value that
+     * does not match its pattern nor the subsection of an unknown entry,
+     * and reads '_' in a name as the start of a hex escape ("I_ss").
      */
     void
-    prepare_json(boost::property_tree::ptree &node, const std::string &path)
+    set_from_json(const boost::property_tree::ptree &node,
+                  const nlohmann::json              &declared,
+                  const std::string                 &path,
+                  dealii::ParameterHandler          &prm)
     {
       static const std::vector<std::string> description{"value",
                                                         "default_value",
@@ -361,9 +368,16 @@ namespace seepfail::coupling
                                                         "pattern",
                                                         "pattern_description",
                                                         "actions"};
-      const bool entry = node.find("value") != node.not_found();
-      boost::property_tree::ptree prepared;
-      for (auto &[key, child] : node)
+      const std::string here =
+        path.empty() ? std::string("the top level") : "subsection '" + path + "'";
+      const auto did_you_mean = [](const std::vector<std::string> &near,
+                                   const std::string              &what) {
+        std::string m = ".";
+        for (std::size_t i = 0; i < near.size(); ++i)
+          m += (i ? " or '" : " Did you mean " + what + "'") + near[i] + "'";
+        return near.empty() ? m : m + "?";
+      };
+      for (const auto &[key, child] : node)
         {
           if (key.empty())
             throw CaseError(
@@ -371,18 +385,70 @@ namespace seepfail::coupling
               "' is a JSON array: give a subsection as an object of its "
               "entries and subsections, an entry as a string or as "
               "{\"value\": \"...\"}");
-          const bool keep =
-            entry && std::find(description.begin(), description.end(), key) !=
-                       description.end();
           const std::string name = path.empty() ? key : path + "/" + key;
-          if (!keep)
-            prepare_json(child, name);
-          prepared.push_back(
-            {keep ? key : std::regex_replace(key, std::regex("_"), "_5f"),
-             child});
+          const bool        object = !child.empty();
+          if (!declared.contains(key))
+            {
+              const bool as_entry =
+                !object || child.find("value") != child.not_found();
+              if (as_entry)
+                throw CaseError(
+                  "'" + key + "' is not an entry of " + here +
+                  did_you_mean(closest_entry_names(key, path), ""));
+              throw CaseError(
+                "'" + key + "' is not a subsection of " + here +
+                did_you_mean(closest_subsection_names(path, key),
+                             "subsection "));
+            }
+          const nlohmann::json &d = declared[key];
+          if (is_entry(d))
+            {
+              std::string value = child.data();
+              if (object)
+                {
+                  const auto v = child.find("value");
+                  if (v == child.not_found())
+                    throw CaseError(
+                      "entry '" + name +
+                      "' is given as an object without \"value\": give "
+                      "its value as a string or as {\"value\": \"...\"}");
+                  for (const auto &[k, c] : child)
+                    if (std::find(description.begin(),
+                                  description.end(),
+                                  k) == description.end())
+                      throw CaseError("entry '" + name + "' has the key '" +
+                                      k +
+                                      "': an entry's object holds \"value\" "
+                                      "(and what `seepfail params --format "
+                                      "json` writes beside it)");
+                  if (!v->second.empty())
+                    throw CaseError("entry '" + name +
+                                    "': its \"value\" is an object or array, "
+                                    "not a value");
+                  value = v->second.data();
+                }
+              try
+                {
+                  prm.set(key, value);
+                }
+              catch (const std::exception &e)
+                {
+                  throw CaseError("entry '" + name + "': " + message_of(e));
+                }
+            }
+          else
+            {
+              if (!object)
+                throw CaseError("'" + name +
+                                "' is a subsection: give it as an object of "
+                                "its entries and subsections, not as the "
+                                "value '" +
+                                child.data() + "'");
+              prm.enter_subsection(key);
+              set_from_json(child, d, name, prm);
+              prm.leave_subsection();
+            }
         }
-      prepared.data() = node.data();
-      node.swap(prepared);
     }
   } // namespace
 
@@ -412,10 +478,7 @@ namespace seepfail::coupling
                 throw CaseError(where + ": line " + std::to_string(e.line()) +
                                 ": " + e.message() + " (not valid JSON)");
               }
-            prepare_json(tree, "");
-            std::stringstream prepared;
-            boost::property_tree::write_json(prepared, tree, false);
-            prm.parse_input_from_json(prepared);
+            set_from_json(tree, declared_tree(), "", prm);
           }
         else
           prm.parse_input(file.string());

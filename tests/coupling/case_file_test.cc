@@ -96,6 +96,57 @@ TEST(CaseFile, JsonInputGivesTheSameValues)
   EXPECT_EQ(c.parameters_as_json()["Title"], "from json");
 }
 
+// A JSON case's entries as values or {"value": ...}, names with '_' (which
+// deal.II's own reader took for hex escapes), and each mistake named by its
+// path: deal.II's reader had said "You can't ask for entry <default_value>
+// you have not yet declared" or "The string <abc> does not match the given
+// pattern" without the entry.
+TEST(CaseFile, JsonEntriesAreSetAndMistakesNamedByPath)
+{
+  const seepfail::coupling::Case c(write_case(
+    "values.json",
+    R"({"Analysis": "sph", "SPH": {"End time": 0.25,
+        "Output": {"Write snapshots": false}},
+        "Air bubbles": {"I_ss": {"value": "12.5", "documentation": "x"}}})"));
+  const auto &v = c.parameters_as_json();
+  EXPECT_EQ(v["SPH"]["End time"], "0.25");
+  EXPECT_EQ(v["SPH"]["Output"]["Write snapshots"], "false");
+  EXPECT_EQ(v["Air bubbles"]["I_ss"], "12.5");
+  EXPECT_DOUBLE_EQ(c.sph().end_time, 0.25);
+
+  const auto error = [](const std::string &name, const std::string &text) {
+    return error_of(write_case(name, text));
+  };
+  std::string m = error("object.json",
+                        R"({"Analysis": "sph",
+                            "SPH": {"End time": {"default_value": "1"}}})");
+  EXPECT_NE(m.find("object.json"), std::string::npos) << m;
+  EXPECT_NE(m.find("entry 'SPH/End time' is given as an object without "
+                   "\"value\""),
+            std::string::npos)
+    << m;
+  m = error("pattern.json",
+            R"({"SPH": {"Water": {"Speed of sound": "abc"}}})");
+  EXPECT_NE(m.find("entry 'SPH/Water/Speed of sound': The string <abc>"),
+            std::string::npos)
+    << m;
+  m = error("typo.json", R"({"SPH": {"End tme": "1"}})");
+  EXPECT_NE(m.find("'End tme' is not an entry of subsection 'SPH'. Did you "
+                   "mean 'SPH/End time'"),
+            std::string::npos)
+    << m;
+  m = error("section.json", R"({"SPHH": {"End time": "1"}})");
+  EXPECT_NE(m.find("'SPHH' is not a subsection of the top level. Did you "
+                   "mean subsection 'SPH'"),
+            std::string::npos)
+    << m;
+  m = error("flat.json", R"({"SPH": "x"})");
+  EXPECT_NE(m.find("'SPH' is a subsection"), std::string::npos) << m;
+  m = error("key.json", R"({"Title": {"value": "t", "valeu": "u"}})");
+  EXPECT_NE(m.find("entry 'Title' has the key 'valeu'"), std::string::npos)
+    << m;
+}
+
 TEST(CaseFile, ShippedSphCasesParse)
 {
   for (const char *name : {"sph_dam_break.prm",
