@@ -119,11 +119,18 @@ namespace seepfail::sph
       bad("Phases", "at least one phase is needed");
     for (const auto &f : c.fills)
       {
-        bool known = false;
+        bool        known = false;
+        std::string names;
         for (const auto &p : c.phases)
-          known = known || p.name == f.phase;
+          {
+            known = known || p.name == f.phase;
+            names += (names.empty() ? "" : ", ") + p.name;
+          }
         if (!known)
-          bad("Fill", "unknown phase '" + f.phase + "'");
+          bad(f.shape == FillRegion::Shape::box       ? "Fill boxes"
+              : f.shape == FillRegion::Shape::polygon ? "Fill polygons"
+                                                      : "Fill spheres",
+              "unknown phase '" + f.phase + "' (the phases: " + names + ")");
         if (f.shape == FillRegion::Shape::box)
           {
             if (!box_inside(f.box, c.domain, c.dim))

@@ -148,6 +148,31 @@ namespace seepfail::sph
             if (!beside_layer(b, ps.x[i], axis, beyond, thickness))
               continue;
             const double sgn = b.inflow_normal[axis];
+            if (fluid && has_soil && soil_phase[ps.phase[i]])
+              {
+                // A layer feeding a soil is the ground continued beyond the
+                // face, a filter the water passes and the soil does not:
+                // the soil sees it as a wall (soil_coupling.cc), and a soil
+                // particle that the drift carried past the face is put back
+                // on it, its velocity into the layer taken away (the
+                // filter's reaction, a unilateral constraint).  The layer's
+                // particles move with the inflow and turn into water as
+                // they cross, so the support that their kernel sums give
+                // jumps; in a capillary-rise box the soil's bottom row sank
+                // from dp/2 to the face in 0.3 s and a particle left the
+                // domain through the layer at 0.55 s
+                // (tests/sph/capillary_rise_test.cc).  The face, not dp/2:
+                // held at dp/2 the soil of a Darcy column, which rests a
+                // little closer, was pushed up each step and the seepage
+                // rose 10-15 % above k i (darcy_column_test.cc).
+                if (b.porosity < 1.0 && beyond < 0 && beyond >= -thickness)
+                  {
+                    ps.x[i][axis] -= sgn * beyond;
+                    if (sgn * ps.v[i][axis] < 0)
+                      ps.v[i][axis] = 0;
+                  }
+                continue;
+              }
             if (fluid)
               {
                 // Fluid of the layer's phase pushed back into the layer

@@ -27,14 +27,16 @@
 //
 // What is not reached: the rise toward h_c.  The water enters through the
 // moving inflow layer, on which the soil stands.  Its first particles cross
-// the face after dp/2 of inflow (t = 0.13 s here); from then on the soil's
-// support by the layer jumps by a particle at each crossing, the bottom row
-// of the soil sinks into the layer, and the rise falls behind Terzaghi's (7
-// % at 0.25 s, 13 % at 0.3 s; at k = 1e-2 m/s, with E0 = 5 MPa and before
-// the layer's pore-fraction fix in soil_coupling.cc, the run stopped within
-// 0.04 s, water at several m/s at the face).  The enabled tests end at
-// t = 0.12 s, before the first crossing (a rise of 0.55 dp); the rise to
-// h_c is the disabled test at the end.
+// the face after dp/2 of inflow (t = 0.13 s here); the water's inflow then
+// stalls (one row in by 0.15 s, none more by 0.5 s: the columns stretch
+// instead), the soil's bottom row sinks toward the layer (from dp/2 = 1 mm
+// to 0.87 mm at 0.05 s, 0.51 mm at 0.2 s, the face at 0.3 s, where the
+// layer now holds it, open_boundaries.cc) and the rise falls behind
+// Terzaghi's (-17 % at 0.25 s, -22 % at 0.5 s; at k = 1e-2 m/s, with E0 = 5
+// MPa and before the layer's pore-fraction fix in soil_coupling.cc, the run
+// stopped within 0.04 s, water at several m/s at the face).  The enabled
+// tests end at t = 0.12 s, before the first crossing (a rise of 0.55 dp);
+// the rise to h_c is the disabled test at the end.
 #include "sph_test_cases.h"
 
 #include <seepfail/sph/drag.h>
@@ -45,6 +47,7 @@
 #include <chrono>
 #include <cmath>
 #include <iostream>
+#include <limits>
 #include <vector>
 
 using namespace seepfail::sph;
@@ -76,6 +79,8 @@ namespace
     double t       = 0;
     double z_mass  = 0; ///< water gained / (n rho_w L) [m]
     double z_front = 0; ///< mean top of the water columns - a [m]
+    /** The lowest soil particle's centre above the inflow face [m]. */
+    double soil_bottom = 0;
   };
 
   struct BoxResult
@@ -157,7 +162,11 @@ namespace
       double sum = 0;
       for (double y : top_y)
         sum += y + 0.5 * o.dp - o.a;
-      sm.z_front = sum / nc;
+      sm.z_front     = sum / nc;
+      sm.soil_bottom = std::numeric_limits<double>::infinity();
+      for (std::size_t i = 0; i < p.size(); ++i)
+        if (p.kind[i] == ParticleKind::fluid && p.phase[i] == 1)
+          sm.soil_bottom = std::min(sm.soil_bottom, p.x[i][1]);
       r.samples.push_back(sm);
     };
     take();
@@ -186,7 +195,8 @@ namespace
     for (const auto &sm : r.samples)
       std::cout << "  t " << sm.t << " s: z_mass " << sm.z_mass
                 << " m, z_front " << sm.z_front << " m, Terzaghi "
-                << terzaghi.height_at(sm.t) << " m\n";
+                << terzaghi.height_at(sm.t) << " m, lowest soil "
+                << sm.soil_bottom << " m\n";
     std::cout << "  water mass " << r.water_mass0 << " -> " << r.water_mass
               << " kg/m (inflow " << r.inflow << "), soil " << r.soil_mass0
               << " -> " << r.soil_mass << "\n";
@@ -273,19 +283,19 @@ TEST(CapillaryRise, DISABLED_RiseRateWithinFivePercentOfTerzaghi)
 }
 
 // The rise toward h_c (P3 3.3.3: "close to h_c") along Terzaghi's curve.
-// NOT MET, hence disabled (see the top of this file): after the inflow
-// layer's first crossing at 0.13 s the rise falls behind, measured -7 % at
-// 0.25 s and -13 % at 0.3 s, with a soil particle of the bottom row
-// swallowed by the layer (open_boundaries then turned any fluid-kind
-// particle that entered an inflow layer into a layer particle, soil
-// included: the soil mass fell by one particle, 1.908 -> 1.9016 kg/m).
-// Since a soil particle in a layer stays soil (5d04590), that particle
-// sinks through the layer and the run stops at t = 0.553 s, "particle left
-// the domain" (soil particle id 55 at y = -1.0 mm, 1.6 cm/s; measured 22
-// December).  The soil's support by a moving inflow layer is the open
-// problem: each crossing lowers it by a particle.  The target: z(t)
-// within 5 % of Terzaghi's at 0.5, 1 and 2 s; at this k Terzaghi's z is
-// 0.19 h_c at 1 s, so a test near h_c needs k >= 1e-2 m/s as well
+// NOT MET, hence disabled (see the top of this file).  Measured 24
+// December: z = 1.72, 2.88 mm at 0.25, 0.5 s against Terzaghi's 2.07, 3.69
+// mm (-17, -22 %; two rows of water in, the second at 0.13 s), the soil's
+// bottom row on the layer's face from 0.3 s; then at 0.53 s the run stops:
+// water going back across the face has packed the inflow-only layer (71
+// particles, 30 at the start).  (Before the layer held the soil, a soil
+// particle of the bottom row sank through it and the run stopped at t =
+// 0.553 s, "particle left the domain".)  With the soil held at dp/2
+// instead of the face, and the layer an outlet as well (b.outflow), it ran
+// to 2 s, but no water entered after the second row: z = 3.0, 3.0, 3.1,
+// 3.2 mm at 0.75, 1, 1.5, 2 s against 5.0, 6.2, 8.2, 9.8 mm.  The target:
+// z(t) within 5 % of Terzaghi's at 0.5, 1 and 2 s; at this k Terzaghi's z
+// is 0.19 h_c at 1 s, so a test near h_c needs k >= 1e-2 m/s as well
 // (Terzaghi: 0.8 h_c at 1.5 s).
 TEST(CapillaryRise, DISABLED_RiseFollowsTerzaghiToNearTheCapillaryHeight)
 {

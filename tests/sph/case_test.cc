@@ -54,7 +54,10 @@ TEST(CaseDescription, RejectsUnknownPhaseAndModelNames)
 {
   auto c           = dam_break_2d(0.05715, 0.05715 / 10);
   c.fills[0].phase = "mud";
-  EXPECT_NE(message_of(c).find("unknown phase 'mud'"), std::string::npos);
+  EXPECT_NE(message_of(c).find(
+              "'Fill boxes': unknown phase 'mud' (the phases: water"),
+            std::string::npos)
+    << message_of(c);
   c                         = dam_break_2d(0.05715, 0.05715 / 10);
   c.numerics.wall_condition = "sticky";
   const auto m              = message_of(c);

@@ -88,6 +88,7 @@ namespace
     unsigned long steps       = 0;
     std::size_t   soil_before = 0, soil_after = 0;           ///< soil particles
     double        soil_mass_before = 0, soil_mass_after = 0; ///< [kg/m]
+    double        min_soil_y = 0; ///< the lowest soil particle at the end [m]
   };
 
   /** Soil particles (fluid kind, phase 1) of @p p and their mass. */
@@ -234,10 +235,14 @@ namespace
     r.dt_acoustic                             = acoustic_limit(s);
     r.steps                                   = s.n_steps();
     std::tie(r.soil_after, r.soil_mass_after) = soil_count(s.particles());
+    r.min_soil_y = H;
     for (std::size_t a = 0; a < s.particles().size(); ++a)
       if (s.particles().kind[a] == ParticleKind::fluid &&
           s.particles().phase[a] == 1)
-        r.max_soil_v = std::max(r.max_soil_v, s.particles().v[a].norm());
+        {
+          r.max_soil_v = std::max(r.max_soil_v, s.particles().v[a].norm());
+          r.min_soil_y = std::min(r.min_soil_y, s.particles().x[a][1]);
+        }
     std::cout << "Darcy column k = " << k << " m/s, i = " << i_grad
               << ", t = " << t_end << " s: q = " << r.q_measured
               << " m/s, k i = " << r.q_darcy << " m/s, error "
@@ -333,30 +338,25 @@ TEST(DarcyColumn, TimeStepIsTheAcousticLimitForEveryPermeability)
 // layer's own phase pushed back into it joins the layer (solver.cc,
 // open_boundaries).  Before, a soil particle that reached the bottom layer
 // became a layer particle and would have come out again as water with a
-// soil particle's mass, silently.  Now it stays soil, outside the fluid
-// domain, and the run stops with the solver's message naming it (the
-// domain check after the drift).  Here one soil particle of the bottom row
-// starts half a spacing inside the bottom layer.
-TEST(DarcyColumn, SoilInsideAnOpenLayerStaysSoilAndStopsTheRun)
+// soil particle's mass, silently; then it stayed soil, sank through the
+// layer and the run stopped ("left the domain").  Now the layer, which
+// feeds the soil, is a filter: the particle is put back on its face and
+// the column runs on with every soil particle.  Here one soil particle of
+// the bottom row starts half a spacing inside the bottom layer.
+TEST(DarcyColumn, SoilInsideAnOpenLayerIsPutBackOnItsFace)
 {
-  std::string message;
-  try
-    {
-      run_darcy_column(1e-4, 0.002, -1.0, [](ParticleSet<2> &ps) {
-        for (std::size_t a = 0; a < ps.size(); ++a)
-          if (ps.kind[a] == ParticleKind::fluid && ps.phase[a] == 1 &&
-              ps.x[a][1] < 0.005 && ps.x[a][0] > 0.05)
-            {
-              ps.x[a][1] = -0.0025;
-              ps.x[a][0] += 0.00125; // off the layer particle's site
-              return;
-            }
-      });
-    }
-  catch (const std::exception &e)
-    {
-      message = e.what();
-    }
-  EXPECT_NE(message.find("left the domain"), std::string::npos) << message;
-  EXPECT_NE(message.find("phase soil"), std::string::npos) << message;
+  const auto r =
+    run_darcy_column(1e-4, 0.002, -1.0, [](ParticleSet<2> &ps) {
+      for (std::size_t a = 0; a < ps.size(); ++a)
+        if (ps.kind[a] == ParticleKind::fluid && ps.phase[a] == 1 &&
+            ps.x[a][1] < 0.005 && ps.x[a][0] > 0.05)
+          {
+            ps.x[a][1] = -0.0025;
+            ps.x[a][0] += 0.00125; // off the layer particle's site
+            return;
+          }
+    });
+  EXPECT_GE(r.min_soil_y, 0.0);
+  EXPECT_EQ(r.soil_after, r.soil_before);
+  EXPECT_DOUBLE_EQ(r.soil_mass_after, r.soil_mass_before);
 }
