@@ -177,3 +177,94 @@ TEST(OscillatingDrop, WithoutSurfaceTensionTheEllipseStays)
   EXPECT_TRUE(d.crossings.empty());
   EXPECT_NEAR(d.laplace, 0.0, 5.0);
 }
+
+namespace
+{
+  /** A 3D drop of "inner" water, a sphere of radius R, in "outer" water of
+   *  the same density filling a closed box [-2.5R, 2.5R]^3 without
+   *  gravity, background pressure sigma / dp (as drop_case()).  Runs to
+   *  @p t_end with 40 outputs and returns the mean of p inside (within R/2
+   *  of the drop's centre) less p outside (beyond 1.5 R from it, inside
+   *  the box) over the outputs of the second half. */
+  double
+  laplace_3d(const double R, const double dp, const double sigma,
+             const double t_end)
+  {
+    CaseDescription c;
+    c.dim                                 = 3;
+    c.dp                                  = dp;
+    c.gravity                             = {0, 0, 0};
+    c.phases                              = {water(10.0), water(10.0)};
+    c.phases[0].name                      = "outer";
+    c.phases[1].name                      = "inner";
+    c.phases[1].surface_tension           = sigma;
+    c.numerics.hydrostatic_initialisation = false;
+    c.numerics.background_pressure        = sigma / dp;
+    c.numerics.av_alpha                   = 0.02;
+    const double L                        = 2.5 * R;
+    const Box    inside{{-L, -L, -L}, {L, L, L}};
+    c.domain = inside;
+    // closed: the open tank's walls and a lid
+    const double t = c.wall_layers * dp + 1e-9;
+    c.wall_boxes   = open_tank_walls(inside, t, 3);
+    c.wall_boxes.push_back(Box{{-L - t, -L - t, L}, {L + t, L + t, L + t}});
+    FillRegion outer;
+    outer.phase = "outer";
+    outer.box   = inside;
+    FillRegion inner;
+    inner.phase  = "inner";
+    inner.shape  = FillRegion::Shape::sphere;
+    inner.radius = R;
+    c.fills      = {outer, inner};
+    Solver<3> s(solver_parameters<3>(c), c.phases, build_particles<3>(c));
+    double    sum = 0;
+    int       samples = 0;
+    for (int k = 1; k <= 40; ++k)
+      {
+        s.advance_to(k * t_end / 40);
+        if (k <= 20)
+          continue;
+        const auto &ps = s.particles();
+        double      p_in = 0, p_out = 0;
+        int         n_in = 0, n_out = 0;
+        for (std::size_t i = 0; i < ps.size(); ++i)
+          {
+            if (ps.kind[i] != ParticleKind::fluid)
+              continue;
+            const double d_c = ps.x[i].norm();
+            if (ps.phase[i] == 1 && d_c < 0.5 * R)
+              {
+                p_in += ps.p[i];
+                ++n_in;
+              }
+            else if (ps.phase[i] == 0 && d_c > 1.5 * R &&
+                     (ps.x[i].array().abs() < L - 2 * dp).all())
+              {
+                p_out += ps.p[i];
+                ++n_out;
+              }
+          }
+        sum += p_in / n_in - p_out / n_out;
+        ++samples;
+      }
+    return sum / samples;
+  }
+} // namespace
+
+// The 3D capillary stress: a spherical drop's Young-Laplace jump
+// p_in - p_out = 2 sigma / R (twice the 2D circle's: two principal
+// curvatures), R = 10 mm, sigma = 1 N/m, 2 sigma / R = 200 Pa.  Measured
+// 205.8 Pa at dp = R/5 (7 s on 2 threads) and 200.3 Pa at R/8 (52 s, run
+// once, not here); checked within 5 % at R/5.  Without the tension the
+// same drop has no jump (control).
+TEST(OscillatingDrop, ThreeDimensionalDropLaplacePressure)
+{
+  const double R = 0.01, sigma = 1.0;
+  const double jump = laplace_3d(R, R / 5, sigma, 0.02);
+  std::cout << "3D drop, dp = R/5: p_in - p_out " << jump
+            << " Pa (2 sigma / R = " << 2 * sigma / R << " Pa)\n";
+  EXPECT_NEAR(jump / (2 * sigma / R), 1.0, 0.05);
+  const double none = laplace_3d(R, R / 5, 0.0, 0.02);
+  std::cout << "3D drop without tension: p_in - p_out " << none << " Pa\n";
+  EXPECT_LT(std::abs(none), 0.05 * 2 * sigma / R);
+}
