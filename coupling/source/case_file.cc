@@ -368,9 +368,9 @@ namespace seepfail::coupling
                                                         "pattern",
                                                         "pattern_description",
                                                         "actions"};
-      const std::string here =
-        path.empty() ? std::string("the top level") : "subsection '" + path + "'";
-      const auto did_you_mean = [](const std::vector<std::string> &near,
+      const std::string here = path.empty() ? std::string("the top level")
+                                            : "subsection '" + path + "'";
+      const auto        did_you_mean = [](const std::vector<std::string> &near,
                                    const std::string              &what) {
         std::string m = ".";
         for (std::size_t i = 0; i < near.size(); ++i)
@@ -385,7 +385,7 @@ namespace seepfail::coupling
               "' is a JSON array: give a subsection as an object of its "
               "entries and subsections, an entry as a string or as "
               "{\"value\": \"...\"}");
-          const std::string name = path.empty() ? key : path + "/" + key;
+          const std::string name   = path.empty() ? key : path + "/" + key;
           const bool        object = !child.empty();
           if (!declared.contains(key))
             {
@@ -395,10 +395,9 @@ namespace seepfail::coupling
                 throw CaseError(
                   "'" + key + "' is not an entry of " + here +
                   did_you_mean(closest_entry_names(key, path), ""));
-              throw CaseError(
-                "'" + key + "' is not a subsection of " + here +
-                did_you_mean(closest_subsection_names(path, key),
-                             "subsection "));
+              throw CaseError("'" + key + "' is not a subsection of " + here +
+                              did_you_mean(closest_subsection_names(path, key),
+                                           "subsection "));
             }
           const nlohmann::json &d = declared[key];
           if (is_entry(d))
@@ -413,11 +412,9 @@ namespace seepfail::coupling
                       "' is given as an object without \"value\": give "
                       "its value as a string or as {\"value\": \"...\"}");
                   for (const auto &[k, c] : child)
-                    if (std::find(description.begin(),
-                                  description.end(),
-                                  k) == description.end())
-                      throw CaseError("entry '" + name + "' has the key '" +
-                                      k +
+                    if (std::find(description.begin(), description.end(), k) ==
+                        description.end())
+                      throw CaseError("entry '" + name + "' has the key '" + k +
                                       "': an entry's object holds \"value\" "
                                       "(and what `seepfail params --format "
                                       "json` writes beside it)");

@@ -303,7 +303,12 @@ namespace seepfail::coupling
                       "each after a ';': 'closed'; 'outflow' (an outlet: "
                       "the fluid may also leave through the face, and layer "
                       "particles carried past the layer's far side are "
-                      "removed); 'soil' (the layer feeds "
+                      "removed); 'mirrored' (the table's pressure holds at "
+                      "the face itself: each layer particle carries it less "
+                      "the fluid's excess over it at the particle's mirror "
+                      "image in the face; without it the pressure holds at "
+                      "the layer particles, dp/2 and more behind the face); "
+                      "'soil' (the layer feeds "
                       "the soil: its pore fraction is the soil's n0); "
                       "'inflow -y' (a layer inside the domain, e.g. a "
                       "reservoir on a ground surface, lets water in along "
@@ -705,8 +710,8 @@ namespace seepfail::coupling
           bad("Pressure boundaries",
               item,
               "expected 'phase: lower ; upper ; z_ref ; t0:p0, t1:p1, ...' "
-              "and optionally '; closed', '; outflow', '; soil', "
-              "'; inflow -y'");
+              "and optionally '; closed', '; outflow', '; mirrored', "
+              "'; soil', '; inflow -y'");
         sph::PressureBoundaryDescription b;
         b.phase  = phase;
         b.inflow = true;
@@ -716,6 +721,8 @@ namespace seepfail::coupling
               b.inflow = false;
             else if (c[o] == "outflow")
               b.outflow = true;
+            else if (c[o] == "mirrored")
+              b.mirrored = true;
             else if (c[o] == "soil")
               {
                 b.feeds_soil = true;
@@ -741,7 +748,7 @@ namespace seepfail::coupling
               bad("Pressure boundaries",
                   item,
                   "unknown option '" + c[o] +
-                    "' (allowed: closed, outflow, soil, inflow "
+                    "' (allowed: closed, outflow, mirrored, soil, inflow "
                     "+x|-x|+y|-y|+z|-z)");
           }
         b.box = box("Pressure boundaries", c[0] + ";" + c[1], d.dim);

@@ -319,6 +319,10 @@ namespace seepfail::sph
           bad("Pressure boundaries",
               "a closed layer cannot be an outlet ('closed' and 'outflow' "
               "exclude each other)");
+        if (b.mirrored && !b.inflow)
+          bad("Pressure boundaries",
+              "'mirrored' needs an open layer (its face is the one water "
+              "enters through; 'closed' and 'mirrored' exclude each other)");
         int nonzero = 0;
         for (unsigned d = 0; d < 3; ++d)
           if (b.inflow_direction[d] != 0)

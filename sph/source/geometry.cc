@@ -584,6 +584,7 @@ namespace seepfail::sph
         pbnd.density         = c.phases[pbnd.phase].rho0;
         pbnd.porosity        = b.porosity;
         pbnd.outflow         = b.inflow && b.outflow;
+        pbnd.mirrored        = b.mirrored;
         // The inflow face: the face of the box that lies on the domain.
         if (b.inflow)
           for (int d = 0; d < dim; ++d)

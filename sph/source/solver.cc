@@ -251,6 +251,58 @@ namespace seepfail::sph
             ps.p[i] =
               p_ref + b.density * g * (b.reference_level - ps.x[i][dim - 1]);
       }
+    // Layers that hold the pressure at their face (PressureBoundary::
+    // mirrored): p_B = p_table(x_B) - [p - p_table](x_B'), x_B' the mirror
+    // image of x_B in the face, the bracket a Shepard interpolation over
+    // the fluid of the layer's phase: the excess extended oddly across the
+    // face, so that it vanishes there (as the no-slip wall velocity of P3
+    // eqs. 2.7.1-2.7.2 extends the fluid's velocity oddly across a wall).
+    using K         = CubicSplineKernel<dim>;
+    const double h0 = prm.h_factor * prm.dp;
+    for (const auto &b : prm.pressure_boundaries)
+      {
+        if (!b.mirrored)
+          continue;
+        int axis = -1;
+        for (int d = 0; d < dim; ++d)
+          if (b.inflow_normal[d] != 0)
+            axis = d;
+        if (axis < 0)
+          continue;
+        const double sgn   = b.inflow_normal[axis];
+        const double face  = sgn > 0 ? b.upper[axis] : b.lower[axis];
+        const double p_ref = b.pressure_at(t_now);
+        const auto   given = [&](const Vec<dim> &x) {
+          return p_ref + b.density * g * (b.reference_level - x[dim - 1]);
+        };
+        for (std::size_t i = 0; i < n; ++i)
+          {
+            if (ps.kind[i] != ParticleKind::pressure ||
+                !(ps.x[i].array() >= b.lower.array()).all() ||
+                !(ps.x[i].array() <= b.upper.array()).all())
+              continue;
+            Vec<dim> xm = ps.x[i];
+            xm[axis]    = 2 * face - xm[axis];
+            typename CellGrid<dim>::Ranges ranges;
+            grid.neighbour_ranges(grid.cell_of(xm), ranges);
+            double num = 0, den = 0;
+            for (std::size_t k = 0; k < ranges.size(); k += 2)
+              for (std::uint32_t j = ranges[k]; j < ranges[k + 1]; ++j)
+                {
+                  if (ps.kind[j] != ParticleKind::fluid ||
+                      ps.phase[j] != b.phase)
+                    continue;
+                  const double r = (xm - ps.x[j]).norm();
+                  if (r >= 2 * h0)
+                    continue;
+                  const double w = ps.m[j] / ps.rho[j] * K::value(r, h0);
+                  num += w * (ps.p[j] - given(ps.x[j]));
+                  den += w;
+                }
+            if (den > 0)
+              ps.p[i] = given(ps.x[i]) - num / den;
+          }
+      }
   }
 
   template <int dim>

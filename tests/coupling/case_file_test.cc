@@ -103,9 +103,9 @@ TEST(CaseFile, JsonInputGivesTheSameValues)
 // pattern" without the entry.
 TEST(CaseFile, JsonEntriesAreSetAndMistakesNamedByPath)
 {
-  const seepfail::coupling::Case c(write_case(
-    "values.json",
-    R"({"Analysis": "sph", "SPH": {"End time": 0.25,
+  const seepfail::coupling::Case c(
+    write_case("values.json",
+               R"({"Analysis": "sph", "SPH": {"End time": 0.25,
         "Output": {"Write snapshots": false}},
         "Air bubbles": {"I_ss": {"value": "12.5", "documentation": "x"}}})"));
   const auto &v = c.parameters_as_json();
@@ -125,8 +125,7 @@ TEST(CaseFile, JsonEntriesAreSetAndMistakesNamedByPath)
                    "\"value\""),
             std::string::npos)
     << m;
-  m = error("pattern.json",
-            R"({"SPH": {"Water": {"Speed of sound": "abc"}}})");
+  m = error("pattern.json", R"({"SPH": {"Water": {"Speed of sound": "abc"}}})");
   EXPECT_NE(m.find("entry 'SPH/Water/Speed of sound': The string <abc>"),
             std::string::npos)
     << m;

@@ -105,9 +105,10 @@ namespace
 
   ConsolidationResult
   run_consolidation(const std::vector<double> &Tv_list,
-                    const double               dp            = 0.005,
-                    const double               delta         = 0.0,
-                    const bool                 drained_floor = false)
+                    const double               dp             = 0.005,
+                    const double               delta          = 0.0,
+                    const bool                 drained_floor  = false,
+                    const bool                 mirrored_floor = true)
   {
     const double    L = 0.05, H = 0.1;
     const double    d_sur = 0.01, Hw = H; // water table at the top
@@ -142,6 +143,9 @@ namespace
         b.porosity        = clay.porosity;
         b.inflow          = true;
         b.outflow         = true;
+        // the hydrostatic pressure held at the floor itself, not dp/2 and
+        // more below it at the layer's particles
+        b.mirrored = mirrored_floor;
         c.pressure_boundaries.push_back(b);
       }
     else
@@ -331,15 +335,19 @@ TEST(Consolidation, LoadedColumnRunsAtTheAcousticStep)
 // which the soil sees as a wall), the initial excess pore pressure u0 sin(pi
 // z / H) under the same surcharge (the skeleton carries the rest, q - u),
 // so that u / u0 = sin(pi z / H) exp(-pi^2 T_v / 4), T_v = c_v t / (H/2)^2
-// (drainage path H / 2).  With the diffusion (delta = 0.1), max error over
-// the rows, T_v = 0.1 / 0.2 / 0.3 / 0.5: dp = 5 mm 8.8 / 6.6 / 4.7 / 3.2 %
-// of u0, 2.5 mm 5.3 / 4.9 / 3.9 / 2.2 %, 2 mm 4.1 / 3.8 / 3.0 / 1.3 %
-// (without the diffusion at 5 mm: 9.2 / 7.6 / 6.5 / 6.5 %).  The top half
-// of the column follows the closed form to a few tenths of a per cent; the
-// rows by the floor lag (at dp = 5 mm, T_v = 0.1: 0.145 against 0.061 u0 in
-// the bottom row), as if the drained face were about half a spacing below
-// the floor, into the layer.  Checked here: the error falls with dp.  The
-// 2 % target in this set-up is not reached at dp = 2 mm (the disabled test
+// (drainage path H / 2).  The floor's layer holds the hydrostatic pressure
+// at the floor itself ('; mirrored', PressureBoundary::mirrored).  With
+// the diffusion (delta = 0.1), max error over the rows, T_v = 0.1 / 0.2 /
+// 0.3 / 0.5: dp = 5 mm 3.2 / 2.6 / 3.7 / 3.5 % of u0, 2.5 mm 3.1 / 2.1 /
+// 1.4 / 2.1 %, 2 mm 2.4 % at 0.1, 1.7 % at 0.5.  With the hydrostatic
+// pressure at the layer's particles instead (before 24 December): 5 mm
+// 8.8 / 6.6 / 4.7 / 3.2 %, 2.5 mm 5.3 / 4.9 / 3.9 / 2.2 %, 2 mm 4.1 % and
+// 1.3 %: the rows by the floor lagged (at dp = 5 mm, T_v = 0.1: 0.145
+// against 0.061 u0 in the bottom row, now 0.058), as if the drained face
+// were about half a spacing below the floor, into the layer.  Checked
+// here: the error falls with dp, stays below 3.5 % at dp = 2.5 mm, and the
+// mirrored floor beats the unmirrored one at T_v = 0.1.  The 2 % target in
+// this set-up is not reached at dp = 2 mm at T_v = 0.1 (the disabled test
 // below).
 TEST(Consolidation, SeedsDoublyDrainedColumnConvergesWithDp)
 {
@@ -347,8 +355,13 @@ TEST(Consolidation, SeedsDoublyDrainedColumnConvergesWithDp)
   const auto                coarse = run_consolidation(Tv, 0.005, 0.1, true);
   const auto                fine   = run_consolidation(Tv, 0.0025, 0.1, true);
   for (std::size_t k = 0; k < Tv.size(); ++k)
-    EXPECT_LT(fine.max_error[k], coarse.max_error[k]) << "T_v " << Tv[k];
+    {
+      EXPECT_LT(fine.max_error[k], coarse.max_error[k]) << "T_v " << Tv[k];
+      EXPECT_LT(fine.max_error[k], 0.035) << "T_v " << Tv[k];
+    }
   EXPECT_LT(fine.max_dt_gap, 1e-12);
+  const auto plain = run_consolidation({0.1}, 0.0025, 0.1, true, false);
+  EXPECT_LT(fine.max_error[0], 0.7 * plain.max_error[0]);
 }
 
 TEST(Consolidation, DISABLED_SeedsDoublyDrainedColumnWithinTwoPercentOfLoad)

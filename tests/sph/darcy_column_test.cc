@@ -235,7 +235,7 @@ namespace
     r.dt_acoustic                             = acoustic_limit(s);
     r.steps                                   = s.n_steps();
     std::tie(r.soil_after, r.soil_mass_after) = soil_count(s.particles());
-    r.min_soil_y = H;
+    r.min_soil_y                              = H;
     for (std::size_t a = 0; a < s.particles().size(); ++a)
       if (s.particles().kind[a] == ParticleKind::fluid &&
           s.particles().phase[a] == 1)
@@ -345,17 +345,16 @@ TEST(DarcyColumn, TimeStepIsTheAcousticLimitForEveryPermeability)
 // the bottom row starts half a spacing inside the bottom layer.
 TEST(DarcyColumn, SoilInsideAnOpenLayerIsPutBackOnItsFace)
 {
-  const auto r =
-    run_darcy_column(1e-4, 0.002, -1.0, [](ParticleSet<2> &ps) {
-      for (std::size_t a = 0; a < ps.size(); ++a)
-        if (ps.kind[a] == ParticleKind::fluid && ps.phase[a] == 1 &&
-            ps.x[a][1] < 0.005 && ps.x[a][0] > 0.05)
-          {
-            ps.x[a][1] = -0.0025;
-            ps.x[a][0] += 0.00125; // off the layer particle's site
-            return;
-          }
-    });
+  const auto r = run_darcy_column(1e-4, 0.002, -1.0, [](ParticleSet<2> &ps) {
+    for (std::size_t a = 0; a < ps.size(); ++a)
+      if (ps.kind[a] == ParticleKind::fluid && ps.phase[a] == 1 &&
+          ps.x[a][1] < 0.005 && ps.x[a][0] > 0.05)
+        {
+          ps.x[a][1] = -0.0025;
+          ps.x[a][0] += 0.00125; // off the layer particle's site
+          return;
+        }
+  });
   EXPECT_GE(r.min_soil_y, 0.0);
   EXPECT_EQ(r.soil_after, r.soil_before);
   EXPECT_DOUBLE_EQ(r.soil_mass_after, r.soil_mass_before);

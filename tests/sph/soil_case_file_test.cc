@@ -400,6 +400,26 @@ TEST(SoilCaseFile, OutletLayersAndTheCrestMonitorAreReadAndChecked)
   EXPECT_NE(closed.find("'Pressure boundaries'"), std::string::npos) << closed;
   EXPECT_NE(closed.find("cannot be an outlet"), std::string::npos) << closed;
 
+  // '; mirrored' (the pressure held at the face) reaches the solver; a
+  // closed layer has no face for it
+  const seepfail::coupling::Case mirrored(write_case(
+    "mirrored.prm",
+    column_case("",
+                "  set Pressure boundaries = water: 0,0.1 ; 0.04,0.115 ; 0.1 ; "
+                "0:0 ; inflow -y ; outflow ; mirrored\n")));
+  EXPECT_TRUE(mirrored.sph().pressure_boundaries[0].mirrored);
+  EXPECT_TRUE(
+    solver_parameters<2>(mirrored.sph()).pressure_boundaries[0].mirrored);
+  EXPECT_FALSE(c.sph().pressure_boundaries[0].mirrored);
+  const auto closed_mirror = error_of(write_case(
+    "closed_mirrored.prm",
+    column_case("",
+                "  set Pressure boundaries = water: 0,0.1 ; 0.04,0.115 ; 0.1 ; "
+                "0:0 ; closed ; mirrored\n")));
+  EXPECT_NE(closed_mirror.find("'mirrored' needs an open layer"),
+            std::string::npos)
+    << closed_mirror;
+
   auto with = [&](const std::string &from, const std::string &to) {
     std::string s = crest;
     s.replace(s.find(from), from.size(), to);

@@ -187,7 +187,9 @@ namespace
    *  of the drop's centre) less p outside (beyond 1.5 R from it, inside
    *  the box) over the outputs of the second half. */
   double
-  laplace_3d(const double R, const double dp, const double sigma,
+  laplace_3d(const double R,
+             const double dp,
+             const double sigma,
              const double t_end)
   {
     CaseDescription c;
@@ -217,14 +219,14 @@ namespace
     inner.radius = R;
     c.fills      = {outer, inner};
     Solver<3> s(solver_parameters<3>(c), c.phases, build_particles<3>(c));
-    double    sum = 0;
+    double    sum     = 0;
     int       samples = 0;
     for (int k = 1; k <= 40; ++k)
       {
         s.advance_to(k * t_end / 40);
         if (k <= 20)
           continue;
-        const auto &ps = s.particles();
+        const auto &ps   = s.particles();
         double      p_in = 0, p_out = 0;
         int         n_in = 0, n_out = 0;
         for (std::size_t i = 0; i < ps.size(); ++i)

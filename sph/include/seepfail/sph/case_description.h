@@ -71,6 +71,9 @@ namespace seepfail::sph
     /** @brief Whether fluid may also leave through the layer (see
      *  PressureBoundary::outflow). */
     bool outflow = false;
+    /** @brief Whether the layer holds its pressure at the face itself (see
+     *  PressureBoundary::mirrored). */
+    bool mirrored = false;
     /** @brief Pore fraction of the layer [-]: the porosity of the soil it
      *  feeds (1: free fluid). */
     double porosity = 1.0;

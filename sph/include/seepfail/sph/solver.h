@@ -84,6 +84,16 @@ namespace seepfail::sph
      *  layer's far side is removed.  (false: fluid pushed into the layer
      *  joins it and stays, so that a steady outflow packs the layer.) */
     bool outflow = false;
+    /** @brief Whether the table's pressure holds at the inner face itself
+     *  rather than at each layer particle's own place: a layer particle
+     *  then carries the table's pressure less the fluid's excess over it
+     *  at the particle's mirror image in the face (an antisymmetric ghost,
+     *  so that the excess interpolates to zero on the face).  Without it
+     *  the excess is zero on the layer's particles, whose centres lie
+     *  dp/2 and more behind the face: a drained face acts about half a
+     *  spacing into the layer (tests/sph/consolidation_test.cc).  Needs
+     *  an open layer (its inflow normal gives the face). */
+    bool mirrored = false;
 
     /** @brief Pressure at the reference level at time @p t [Pa]. */
     double
