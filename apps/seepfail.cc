@@ -6,6 +6,7 @@
  * Exit codes: 0 success; 1 the analysis failed while running; 2 bad input
  * (usage, case file) -- in that case nothing was computed or written.
  */
+#include <seepfail/common/interrupt.h>
 #include <seepfail/common/progress.h>
 #include <seepfail/common/run_directory.h>
 #include <seepfail/common/version.h>
@@ -589,6 +590,10 @@ main(int argc, char **argv)
       return code == 0 ? 0 : exit_bad_input;
     }
 
+  // Ctrl-C or SIGTERM stops a long analysis after its current step, as a
+  // failure that summary.json states (a second signal kills at once).
+  if (*run || *compare || *holding)
+    seepfail::install_interrupt_handlers();
   if (*run)
     return command_run(case_file, output, !no_figures);
   if (*check)

@@ -1,6 +1,8 @@
 #include <seepfail/fem/dissolved_air.h>
 #include <seepfail/fem/holding_test.h>
 
+#include <seepfail/common/interrupt.h>
+
 #include <cmath>
 #include <stdexcept>
 
@@ -69,6 +71,9 @@ namespace seepfail::fem
     double       L  = L0;
     for (double t = 0;; t += output_interval_s)
       {
+        if (interrupt_requested())
+          throw Interrupted(
+            "in the holding test at t = " + std::to_string(t / 3600.0) + " h");
         // State at time t.
         double air = 0, e_sum = 0;
         for (unsigned int k = 0; k < g.n_layers; ++k)

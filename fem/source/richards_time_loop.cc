@@ -4,6 +4,8 @@
 // nodes and assembly are in richards_problem.cc.
 #include <seepfail/fem/richards_problem.h>
 
+#include <seepfail/common/interrupt.h>
+
 #include <deal.II/base/quadrature.h>
 #include <deal.II/fe/fe_values.h>
 #include <deal.II/grid/grid_tools.h>
@@ -272,6 +274,12 @@ namespace seepfail::fem
           }
         if (after_step)
           after_step(dt);
+        // Every rank stops at the same step (the signal may reach them at
+        // different times).
+        if (Utilities::MPI::max(int(interrupt_requested()), comm) > 0)
+          throw Interrupted(
+            "in the FEM at t = " + std::to_string(current_time) + " s, step " +
+            std::to_string(n_steps));
         if (steady)
           {
             // steady when the largest pseudo-step no longer moves psi

@@ -1,4 +1,5 @@
 // Validation and the standalone run of an SPH case.
+#include <seepfail/common/interrupt.h>
 #include <seepfail/common/progress.h>
 #include <seepfail/sph/case_description.h>
 #include <seepfail/sph/crest_monitor.h>
@@ -572,6 +573,19 @@ namespace seepfail::sph
           table.add(solver.diagnostics());
           record_failure();
           run.set_result("sph_failure", e.what());
+          run.set_result("sph_snapshots_kept", snapshots.n_snapshots());
+          throw;
+        }
+      catch (const Interrupted &e)
+        {
+          // Stopped after a whole step: its state is a valid restart point.
+          progress.finish();
+          table.add(solver.diagnostics());
+          record_failure();
+          solver.save_checkpoint(run.file("sph_checkpoint.bin"));
+          run.add_file("sph_checkpoint.bin",
+                       "SPH restart state (where the run was interrupted)");
+          run.set_result("sph_interrupted_at_s", solver.time());
           run.set_result("sph_snapshots_kept", snapshots.n_snapshots());
           throw;
         }

@@ -3,6 +3,8 @@
 #include <seepfail/sph/kernel.h>
 #include <seepfail/sph/solver.h>
 
+#include <seepfail/common/interrupt.h>
+
 #include <omp.h>
 
 #include <algorithm>
@@ -1121,6 +1123,12 @@ namespace seepfail::sph
         step();
         if (after_step)
           after_step();
+        if (interrupt_requested())
+          {
+            std::ostringstream s;
+            s << "in the SPH at t = " << t << " s, step " << steps;
+            throw Interrupted(s.str());
+          }
       }
   }
 

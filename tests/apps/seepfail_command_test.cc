@@ -282,3 +282,38 @@ TEST(SeepfailCommand, EveryShippedCaseFilePassesCheck)
     }
   EXPECT_GE(n, 10u);
 }
+
+// Ctrl-C (SIGINT) during a run: the SPH stops after its current step, keeps
+// a restart state, and the run ends as a failure that summary.json states
+// (before, the process died and summary.json said "running" for good).
+TEST(SeepfailCommand, InterruptedRunSaysSoAndKeepsARestartState)
+{
+  const fs::path out = fs::temp_directory_path() /
+                       ("seepfail_cmd_interrupt_" + std::to_string(::getpid()));
+  fs::remove_all(out);
+  const std::string dam_break =
+    std::string(SEEPFAIL_SOURCE_DIR) + "/apps/cases/sph_dam_break.prm";
+  // the shipped dam break runs about a minute; SIGINT after 3 s
+  const std::string command =
+    "timeout --preserve-status -s INT 3 " + std::string(SEEPFAIL_EXECUTABLE) +
+    " run " + dam_break + " -o " + out.string() + " --no-figures 2>&1";
+  FILE *pipe = ::popen(command.c_str(), "r");
+  ASSERT_NE(pipe, nullptr);
+  std::string           output;
+  std::array<char, 512> buffer{};
+  while (std::fgets(buffer.data(), buffer.size(), pipe) != nullptr)
+    output += buffer.data();
+  const int status = ::pclose(pipe);
+  ASSERT_TRUE(WIFEXITED(status)) << output;
+  EXPECT_EQ(WEXITSTATUS(status), 1) << output;
+  EXPECT_TRUE(contains(output, "interrupted by SIGINT in the SPH at t = "))
+    << output;
+  std::ifstream     in(out / "summary.json");
+  std::stringstream summary;
+  summary << in.rdbuf();
+  EXPECT_TRUE(contains(summary.str(), "\"status\": \"failed\""))
+    << summary.str();
+  EXPECT_TRUE(contains(summary.str(), "sph_interrupted_at_s")) << summary.str();
+  EXPECT_TRUE(fs::exists(out / "sph_checkpoint.bin"));
+  fs::remove_all(out);
+}
