@@ -15,6 +15,26 @@ using namespace seepfail::sph::testing;
 
 namespace
 {
+  /** "outer" and "inner" water of the same density without gravity, the
+   *  interface's tension sigma the inner phase's entry, at rest (no
+   *  hydrostatic start), background pressure sigma / dp: the least
+   *  validate() accepts (see drop_case()). */
+  CaseDescription
+  two_waters(const double dp, const double sigma)
+  {
+    CaseDescription c;
+    c.dp                                  = dp;
+    c.gravity                             = {0, 0, 0};
+    c.phases                              = {water(10.0), water(10.0)};
+    c.phases[0].name                      = "outer";
+    c.phases[1].name                      = "inner";
+    c.phases[1].surface_tension           = sigma;
+    c.numerics.hydrostatic_initialisation = false;
+    c.numerics.background_pressure        = sigma / dp;
+    c.numerics.av_alpha                   = 0.02;
+    return c;
+  }
+
   /** A drop of "inner" water, an ellipse of semi-axes R (1 + eps) and
    *  R / (1 + eps) (the area of the circle of radius R), in "outer" water
    *  of the same density filling a closed box [-3R, 3R]^2, without
@@ -28,23 +48,14 @@ namespace
   CaseDescription
   drop_case(const double R, const double dp, const double sigma, double eps)
   {
-    CaseDescription c;
-    c.dp                                  = dp;
-    c.gravity                             = {0, 0, 0};
-    c.phases                              = {water(10.0), water(10.0)};
-    c.phases[0].name                      = "outer";
-    c.phases[1].name                      = "inner";
-    c.phases[1].surface_tension           = sigma;
-    c.numerics.hydrostatic_initialisation = false;
-    c.numerics.background_pressure        = sigma / dp; // see validate()
-    c.numerics.av_alpha                   = 0.02;
-    const double L                        = 3 * R;
-    const double t                        = c.wall_layers * c.dp + 1e-9;
-    c.domain                              = Box{{-L, -L, 0}, {L, L, 0}};
-    c.wall_boxes = {Box{{-L - t, -L - t, 0}, {L + t, -L, 0}},
-                    Box{{-L - t, L, 0}, {L + t, L + t, 0}},
-                    Box{{-L - t, -L, 0}, {-L, L, 0}},
-                    Box{{L, -L, 0}, {L + t, L, 0}}};
+    CaseDescription c = two_waters(dp, sigma);
+    const double    L = 3 * R;
+    const double    t = c.wall_layers * c.dp + 1e-9;
+    c.domain          = Box{{-L, -L, 0}, {L, L, 0}};
+    c.wall_boxes      = {Box{{-L - t, -L - t, 0}, {L + t, -L, 0}},
+                         Box{{-L - t, L, 0}, {L + t, L + t, 0}},
+                         Box{{-L - t, -L, 0}, {-L, L, 0}},
+                         Box{{L, -L, 0}, {L + t, L, 0}}};
     FillRegion outer;
     outer.phase = "outer";
     outer.box   = c.domain;
@@ -192,18 +203,9 @@ namespace
              const double sigma,
              const double t_end)
   {
-    CaseDescription c;
-    c.dim                                 = 3;
-    c.dp                                  = dp;
-    c.gravity                             = {0, 0, 0};
-    c.phases                              = {water(10.0), water(10.0)};
-    c.phases[0].name                      = "outer";
-    c.phases[1].name                      = "inner";
-    c.phases[1].surface_tension           = sigma;
-    c.numerics.hydrostatic_initialisation = false;
-    c.numerics.background_pressure        = sigma / dp;
-    c.numerics.av_alpha                   = 0.02;
-    const double L                        = 2.5 * R;
+    CaseDescription c = two_waters(dp, sigma);
+    c.dim             = 3;
+    const double L    = 2.5 * R;
     const Box    inside{{-L, -L, -L}, {L, L, L}};
     c.domain = inside;
     // closed: the open tank's walls and a lid
