@@ -28,7 +28,8 @@
 // What is not reached: the rise toward h_c.  The water enters through the
 // moving inflow layer, on which the soil stands.  Its first particles cross
 // the face after dp/2 of inflow (t = 0.13 s here); the water's inflow then
-// stalls (one row in by 0.15 s, none more by 0.5 s: the columns stretch
+// lags (measured with the reservoir's pressure at the layer's particles,
+// not mirrored: one row in by 0.15 s, none more by 0.5 s: the columns stretch
 // instead), the soil's bottom row sinks toward the layer (from dp/2 = 1 mm
 // to 0.87 mm at 0.05 s, 0.51 mm at 0.2 s, the face at 0.3 s, where the
 // layer now holds it, open_boundaries.cc) and the rise falls behind
@@ -60,16 +61,19 @@ namespace
 
   struct BoxOptions
   {
-    bool   suction     = true;
-    double dp          = 0.002;
-    double L           = 0.02;   ///< width [m]
-    double Hs          = 0.06;   ///< soil height [m]
-    double a           = 0.008;  ///< free-water level above the inflow face
-    double k           = 1e-3;   ///< [m/s]
-    double d50         = 1.5e-3; ///< [m]
-    double E0          = 150e6;  ///< [Pa]
-    double c0          = 5;      ///< water [m/s]
-    double fringe      = 0;      ///< initial saturated height above a [m]
+    bool   suction = true;
+    double dp      = 0.002;
+    double L       = 0.02;   ///< width [m]
+    double Hs      = 0.06;   ///< soil height [m]
+    double a       = 0.008;  ///< free-water level above the inflow face
+    double k       = 1e-3;   ///< [m/s]
+    double d50     = 1.5e-3; ///< [m]
+    double E0      = 150e6;  ///< [Pa]
+    double c0      = 5;      ///< water [m/s]
+    double fringe  = 0;      ///< initial saturated height above a [m]
+    /** The reservoir's pressure held at the face itself ('; mirrored',
+     *  PressureBoundary::mirrored), where Terzaghi's a is measured from. */
+    bool   mirrored    = true;
     double t_end       = 0.12;
     double sample_step = 0.03;
   };
@@ -116,6 +120,7 @@ namespace
     b.pressures       = {0.0};
     b.porosity        = n0;
     b.feeds_soil      = true;
+    b.mirrored        = o.mirrored;
     b.inflow          = true;
     c.pressure_boundaries.push_back(b);
     FillRegion fw, fs;
@@ -224,24 +229,24 @@ TEST(CapillaryRise, WithoutSuctionWaterStaysAtItsFreeWaterLevel)
 // with suction has the higher water surface, rising as Terzaghi's closed
 // form with the same h_c = 3.10 cm, k = 1e-3 m/s, n = 0.4, a = 8 mm:
 // z = 0.284, 0.557, 0.819, 1.071 mm at t = 0.03, 0.06, 0.09, 0.12 s;
-// measured 0.322, 0.593, 0.861, 1.129 mm: an offset of 0.04 to 0.06 mm
-// (dp/40, the top rows readjusting from the zero-pressure surface to the
+// measured (24 December, the reservoir's pressure held at the face,
+// '; mirrored') 0.327, 0.612, 0.894, 1.137 mm: an offset of 0.04 to 0.07 mm
+// (the top rows readjusting from the zero-pressure surface to the
 // capillary one within the first steps) and from 0.03 to 0.12 s a rate of
-// 8.96 mm/s against Terzaghi's 8.74 (+2.5 %; +10.6 % before the pore
-// fraction of the water next to a soil-feeding layer counted the layer,
-// soil_porosity() in soil_coupling.cc: the water rising off the face saw
-// too little soil, too large an n and too low a pressure).  Those numbers
-// were measured while the soil's continuity equation saw the inflow layer
-// under the box move up into it at the water's speed (solver.cc,
-// continuity_pass; tests/sph/upward_seepage_test.cc,
-// SoilNextToTheInflowLayerKeepsItsDensity): the soil on the layer
-// compacted and pressed the pore water up.  With the layer at rest for the
-// soil, measured z = 0.285, 0.521, 0.754, 0.985 mm at 0.03 to 0.12 s, a
-// rate of 7.78 mm/s against 8.74 (-11 %): the rate within 5 % is the
-// disabled test below.  Asserted here: |z - z_T| < dp/20 at each time, the
-// surface above the one without suction by more than half of Terzaghi's
-// rise, the masses per phase kept. (The water surface moves by particles,
-// not by a lift: nothing is moved outside the momentum equation.)
+// 9.01 mm/s against Terzaghi's 8.74 (+3.1 %).  With the table's pressure at
+// the layer's particles instead, dp/2 and more below the face, the box
+// rose 0.285, 0.521, 0.754, 0.985 mm, a rate of 7.78 mm/s (-11 %): the
+// free-water level acted about half a spacing too low.  (Before the
+// soil's continuity equation saw the inflow layer at rest,
+// tests/sph/upward_seepage_test.cc, SoilNextToTheInflowLayerKeepsItsDensity,
+// the unmirrored box had risen at 8.96 mm/s, +2.5 %, because the soil on
+// the layer compacted and pressed the pore water up; and +10.6 % before the
+// pore fraction of the water next to a soil-feeding layer counted the
+// layer, soil_porosity() in soil_coupling.cc.)  Asserted here: |z - z_T| <
+// dp/20 at each time, the surface above the one without suction by more
+// than half of Terzaghi's rise, the masses per phase kept. (The water
+// surface moves by particles, not by a lift: nothing is moved outside the
+// momentum equation.)
 TEST(CapillaryRise, WithSuctionWaterRisesAboveTheBoxWithoutAlongTerzaghi)
 {
   BoxOptions without;
@@ -265,10 +270,9 @@ TEST(CapillaryRise, WithSuctionWaterRisesAboveTheBoxWithoutAlongTerzaghi)
   EXPECT_NEAR(r.soil_mass, r.soil_mass0, 1e-12 * r.soil_mass0);
 }
 
-// Terzaghi's rate from 0.03 to 0.12 s within 5 %.  NOT MET since the soil
-// sees the inflow layer at rest (measured 7.78 mm/s against 8.74, -11 %;
-// see above), hence disabled.
-TEST(CapillaryRise, DISABLED_RiseRateWithinFivePercentOfTerzaghi)
+// Terzaghi's rate from 0.03 to 0.12 s within 5 % (measured +3.1 % with the
+// reservoir's pressure held at the face; -11 % without, see above).
+TEST(CapillaryRise, RiseRateWithinFivePercentOfTerzaghi)
 {
   BoxOptions                  o;
   const auto                  r = run_box(o);
@@ -280,23 +284,33 @@ TEST(CapillaryRise, DISABLED_RiseRateWithinFivePercentOfTerzaghi)
     (terzaghi.height_at(s4.t) - terzaghi.height_at(s1.t)) / (s4.t - s1.t);
   std::cout << "rise rate " << rate << " m/s, Terzaghi " << rate_ref << "\n";
   EXPECT_NEAR(rate / rate_ref, 1.0, 0.05);
+  // the reservoir's pressure at the layer's particles instead: slower
+  BoxOptions plain;
+  plain.mirrored = false;
+  const auto   p = run_box(plain);
+  const double rate_plain =
+    (p.samples[4].z_front - p.samples[1].z_front) / (s4.t - s1.t);
+  std::cout << "rise rate without the mirrored face " << rate_plain << " m/s\n";
+  EXPECT_LT(std::abs(rate / rate_ref - 1), std::abs(rate_plain / rate_ref - 1));
 }
 
 // The rise toward h_c (P3 3.3.3: "close to h_c") along Terzaghi's curve.
 // NOT MET, hence disabled (see the top of this file).  Measured 24
-// December: z = 1.72, 2.88 mm at 0.25, 0.5 s against Terzaghi's 2.07, 3.69
+// December with the reservoir's pressure at the layer's particles (not
+// mirrored): z = 1.72, 2.88 mm at 0.25, 0.5 s against Terzaghi's 2.07, 3.69
 // mm (-17, -22 %; two rows of water in, the second at 0.13 s), the soil's
 // bottom row on the layer's face from 0.3 s; then at 0.53 s the run stops:
 // water going back across the face has packed the inflow-only layer (71
-// particles, 30 at the start).  (Before the layer held the soil, a soil
-// particle of the bottom row sank through it and the run stopped at t =
-// 0.553 s, "particle left the domain".)  With the soil held at dp/2
-// instead of the face, and the layer an outlet as well (b.outflow), it ran
-// to 2 s, but no water entered after the second row: z = 3.0, 3.0, 3.1,
-// 3.2 mm at 0.75, 1, 1.5, 2 s against 5.0, 6.2, 8.2, 9.8 mm.  The target:
-// z(t) within 5 % of Terzaghi's at 0.5, 1 and 2 s; at this k Terzaghi's z
-// is 0.19 h_c at 1 s, so a test near h_c needs k >= 1e-2 m/s as well
-// (Terzaghi: 0.8 h_c at 1.5 s).
+// particles, 30 at the start).  With the pressure held at the face (these
+// tests' default) it stops the same way at 0.39 s (70 particles).  (Before the
+// layer held the soil, a soil particle of the bottom row sank through it and
+// the run stopped at t = 0.553 s, "particle left the domain".)  With the soil
+// held at dp/2 instead of the face, and the layer an outlet as well
+// (b.outflow), it ran to 2 s, but no water entered after the second row: z
+// = 3.0, 3.0, 3.1, 3.2 mm at 0.75, 1, 1.5, 2 s against 5.0, 6.2, 8.2, 9.8 mm.
+// The target: z(t) within 5 % of Terzaghi's at 0.5, 1 and 2 s; at this k
+// Terzaghi's z is 0.19 h_c at 1 s, so a test near h_c needs k >= 1e-2 m/s as
+// well (Terzaghi: 0.8 h_c at 1.5 s).
 TEST(CapillaryRise, DISABLED_RiseFollowsTerzaghiToNearTheCapillaryHeight)
 {
   BoxOptions o;
