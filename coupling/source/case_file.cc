@@ -344,6 +344,20 @@ namespace seepfail::coupling
 
   namespace
   {
+    /** " Did you mean <what>'a' or 'b'?" for the names @p near (empty if
+     *  none). */
+    std::string
+    did_you_mean(const std::vector<std::string> &near, const std::string &what)
+    {
+      std::string m;
+      for (std::size_t i = 0; i < near.size(); ++i)
+        m += (i ? " or '" : " Did you mean " + what + "'") + near[i] + "'";
+      return near.empty() ? m : m + "?";
+    }
+  } // namespace
+
+  namespace
+  {
     /**
      * Sets the entries of a JSON case (@p node, the subsection at @p path)
      * in @p prm, checked against the declared tree @p declared, so that
@@ -370,13 +384,6 @@ namespace seepfail::coupling
                                                         "actions"};
       const std::string here = path.empty() ? std::string("the top level")
                                             : "subsection '" + path + "'";
-      const auto        did_you_mean = [](const std::vector<std::string> &near,
-                                   const std::string              &what) {
-        std::string m = ".";
-        for (std::size_t i = 0; i < near.size(); ++i)
-          m += (i ? " or '" : " Did you mean " + what + "'") + near[i] + "'";
-        return near.empty() ? m : m + "?";
-      };
       for (const auto &[key, child] : node)
         {
           if (key.empty())
@@ -393,9 +400,10 @@ namespace seepfail::coupling
                 !object || child.find("value") != child.not_found();
               if (as_entry)
                 throw CaseError(
-                  "'" + key + "' is not an entry of " + here +
+                  "'" + key + "' is not an entry of " + here + "." +
                   did_you_mean(closest_entry_names(key, path), ""));
               throw CaseError("'" + key + "' is not a subsection of " + here +
+                              "." +
                               did_you_mean(closest_subsection_names(path, key),
                                            "subsection "));
             }
@@ -494,14 +502,8 @@ namespace seepfail::coupling
             std::string subsection;
             if (std::regex_search(m, line, std::regex("Line <([0-9]+)>")))
               subsection = subsection_at_line(file, std::stoul(line[1].str()));
-            const auto near = closest_entry_names(match[1].str(), subsection);
-            if (!near.empty())
-              {
-                m += " Did you mean";
-                for (std::size_t i = 0; i < near.size(); ++i)
-                  m += (i ? " or '" : " '") + near[i] + "'";
-                m += "?";
-              }
+            m +=
+              did_you_mean(closest_entry_names(match[1].str(), subsection), "");
           }
         if (std::regex_search(
               m,
@@ -518,14 +520,8 @@ namespace seepfail::coupling
                                             "/");
                 name   = path.substr(dot + 1);
               }
-            const auto near = closest_subsection_names(parent, name);
-            if (!near.empty())
-              {
-                m += " Did you mean subsection";
-                for (std::size_t i = 0; i < near.size(); ++i)
-                  m += (i ? " or '" : " '") + near[i] + "'";
-                m += "?";
-              }
+            m += did_you_mean(closest_subsection_names(parent, name),
+                              "subsection ");
           }
         throw CaseError(m + "\n(`seepfail params` lists every entry, its "
                             "allowed values and its default.)");

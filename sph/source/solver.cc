@@ -243,6 +243,13 @@ namespace seepfail::sph
     if (prm.pressure_boundaries.empty())
       return;
     const double g = prm.gravity.norm();
+    // The table's pressure of boundary b at x: its reference pressure at
+    // this time, p_ref, plus the head below the reference level.
+    const auto table = [g](const PressureBoundary<dim> &b,
+                           const double                 p_ref,
+                           const Vec<dim>              &x) {
+      return p_ref + b.density * g * (b.reference_level - x[dim - 1]);
+    };
     for (const auto &b : prm.pressure_boundaries)
       {
         const double p_ref = b.pressure_at(t_now);
@@ -250,8 +257,7 @@ namespace seepfail::sph
           if (ps.kind[i] == ParticleKind::pressure &&
               (ps.x[i].array() >= b.lower.array()).all() &&
               (ps.x[i].array() <= b.upper.array()).all())
-            ps.p[i] =
-              p_ref + b.density * g * (b.reference_level - ps.x[i][dim - 1]);
+            ps.p[i] = table(b, p_ref, ps.x[i]);
       }
     // Layers that hold the pressure at their face (PressureBoundary::
     // mirrored): p_B = p_table(x_B) - [p - p_table](x_B'), x_B' the mirror
@@ -274,9 +280,6 @@ namespace seepfail::sph
         const double sgn   = b.inflow_normal[axis];
         const double face  = sgn > 0 ? b.upper[axis] : b.lower[axis];
         const double p_ref = b.pressure_at(t_now);
-        const auto   given = [&](const Vec<dim> &x) {
-          return p_ref + b.density * g * (b.reference_level - x[dim - 1]);
-        };
         for (std::size_t i = 0; i < n; ++i)
           {
             if (ps.kind[i] != ParticleKind::pressure ||
@@ -298,11 +301,11 @@ namespace seepfail::sph
                   if (r >= 2 * h0)
                     continue;
                   const double w = ps.m[j] / ps.rho[j] * K::value(r, h0);
-                  num += w * (ps.p[j] - given(ps.x[j]));
+                  num += w * (ps.p[j] - table(b, p_ref, ps.x[j]));
                   den += w;
                 }
             if (den > 0)
-              ps.p[i] = given(ps.x[i]) - num / den;
+              ps.p[i] = table(b, p_ref, ps.x[i]) - num / den;
           }
       }
   }
