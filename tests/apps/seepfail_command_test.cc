@@ -293,10 +293,17 @@ TEST(SeepfailCommand, InterruptedRunSaysSoAndKeepsARestartState)
   fs::remove_all(out);
   const std::string dam_break =
     std::string(SEEPFAIL_SOURCE_DIR) + "/apps/cases/sph_dam_break.prm";
-  // the shipped dam break runs about a minute; SIGINT after 3 s
+  // The shipped dam break runs about a minute.  SIGINT once its SPH has
+  // started (its diagnostics file exists) and run 0.5 s: a signal at a fixed
+  // 3 s after the start could land before the handlers were installed on a
+  // loaded machine (MPI's start-up) and kill the process outright.  The
+  // shell's exit status is the run's (wait).
+  const std::string diagnostics = (out / "sph_diagnostics.csv").string();
   const std::string command =
-    "timeout --preserve-status -s INT 3 " + std::string(SEEPFAIL_EXECUTABLE) +
-    " run " + dam_break + " -o " + out.string() + " --no-figures 2>&1";
+    "sh -c '" + std::string(SEEPFAIL_EXECUTABLE) + " run " + dam_break +
+    " -o " + out.string() + " --no-figures 2>&1 & pid=$!; i=0; " +
+    "while [ ! -f " + diagnostics + " ] && [ $i -lt 1200 ]; do sleep 0.05; " +
+    "i=$((i + 1)); done; sleep 0.5; kill -INT $pid; wait $pid'";
   FILE *pipe = ::popen(command.c_str(), "r");
   ASSERT_NE(pipe, nullptr);
   std::string           output;
