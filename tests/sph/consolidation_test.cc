@@ -108,11 +108,13 @@ namespace
                     const double               dp             = 0.005,
                     const double               delta          = 0.0,
                     const bool                 drained_floor  = false,
-                    const bool                 mirrored_floor = true)
+                    const bool                 mirrored_floor = true,
+                    const double               k              = 3e-5,
+                    const bool                 at_rest        = false)
   {
     const double    L = 0.05, H = 0.1;
     const double    d_sur = 0.01, Hw = H; // water table at the top
-    const double    c0 = 80.0, k = 3e-5, E_oed = 16e6, nu = 0.3;
+    const double    c0 = 80.0, E_oed = 16e6, nu = 0.3;
     CaseDescription c;
     c.dp              = dp;
     c.gravity         = {0, -g, 0};
@@ -173,8 +175,12 @@ namespace
     // Initial excess pore pressure: u0 everywhere (drained at the top only;
     // drainage path H) or u0 sin(pi (H - y) / H) (drained at both faces,
     // the seed's P3 3.3.1; drainage path H / 2).
-    const double H_dr      = drained_floor ? H / 2 : H;
-    const auto   initial_u = [&](const double y) {
+    const double H_dr = drained_floor ? H / 2 : H;
+    // (at_rest: none, the skeleton carrying the whole surcharge from the
+    // start; the closed form is then u = 0.)
+    const auto initial_u = [&](const double y) {
+      if (at_rest)
+        return 0.0;
       return drained_floor ? u0 * std::sin(pi * (H - y) / H) : u0;
     };
     auto ps = build_particles<2>(c);
@@ -227,12 +233,13 @@ namespace
         std::cout << "T_v = " << Tv << " (t = " << solver.time() << " s):";
         for (const auto &[j, row] : rows)
           {
-            const double z = H - (j + 0.5) * dp;
-            const double u = row.first / row.second / u0;
-            const double ex =
-              drained_floor ? std::sin(pi * z / H) * std::exp(-pi * pi * Tv / 4)
-                            : terzaghi(z, H, Tv);
-            worst = std::max(worst, std::abs(u - ex));
+            const double z  = H - (j + 0.5) * dp;
+            const double u  = row.first / row.second / u0;
+            const double ex = at_rest         ? 0.0
+                              : drained_floor ? std::sin(pi * z / H) *
+                                                  std::exp(-pi * pi * Tv / 4)
+                                              : terzaghi(z, H, Tv);
+            worst           = std::max(worst, std::abs(u - ex));
             mean += std::abs(u - ex) / rows.size();
             profile.push_back(u);
             std::cout << " [z " << z << ": " << u << " vs " << ex << "]";
@@ -369,4 +376,41 @@ TEST(Consolidation, DISABLED_SeedsDoublyDrainedColumnWithinTwoPercentOfLoad)
   const auto r = run_consolidation({0.1, 0.5}, 0.002, 0.1, true);
   EXPECT_LT(r.max_error[0], 0.02);
   EXPECT_LT(r.max_error[1], 0.02);
+}
+
+// Found on 25 December while looking for why the doubly drained column
+// misses 2 % at T_v = 0.1: its error grows as k falls at a fixed T_v (dp =
+// 2 mm, T_v = 0.5: 1.7 % of u0 at k = 3e-5 m/s, 4.1 % at 1.5e-5, 7.6 % at
+// 7.5e-6; the same without the density diffusion and without the mirrored
+// floor; no water particle crossed the floor): the excess decays faster
+// than Terzaghi's by 1.7-1.9 per second of physical time whatever k.  The
+// singly drained column does the same (dp = 5 mm, T_v = 0.5: 4.7 % at k =
+// 3e-5, 93 % at 1.875e-6 m/s).  Without any excess (this test: the column
+// at rest, the skeleton carrying the surcharge, k = 1.875e-6 m/s, dp = 5
+// mm, T_v of the drainage path H) the pore pressure stays within 6 % of u0
+// (70 Pa) for 1.3 s (T_v = 0.2), then falls uniformly across the column and
+// linearly with depth, by about 650 Pa per second at the floor: max |u| 39,
+// 72 and 100 % of u0 at T_v = 0.3, 0.4, 0.5 (1.96, 2.61, 3.27 s; 201 809
+// steps, 101 s on 2 threads).  Over the bottom 30 mm the soil
+// dilates (porosity 0.400001 -> 0.400243, its density -0.04 %) while the
+// pore water's partial density rises (water flows in, but not fast enough
+// at this k): undrained, a dilation of 2.4e-4 would take K_w / n times it
+// (3.8 kPa) off the pore pressure.  With the soil's artificial viscosity alpha
+// = 0.5 or 1 instead of 2 the porosity stays within 6e-5 but the pore pressure
+// wanders by 0.2-0.5 u0 (250-600 Pa) from 0.65 s on.  The soil's own
+// velocity noise (a volumetric strain of 1e-5 is 160 Pa of pore pressure
+// when the water cannot drain) is not damped at low k; the checks above
+// pass at k = 3e-5 m/s because the pore water drains it within the time
+// they run.  Cause of the dilation not found, hence disabled.
+TEST(Consolidation, DISABLED_ColumnAtRestKeepsItsPorePressureAtLowPermeability)
+{
+  const auto r = run_consolidation({0.1, 0.2, 0.3, 0.4, 0.5},
+                                   0.005,
+                                   0.1,
+                                   false,
+                                   true,
+                                   1.875e-6,
+                                   true);
+  for (std::size_t k = 0; k < r.max_error.size(); ++k)
+    EXPECT_LT(r.max_error[k], 0.05) << "output " << k;
 }
