@@ -378,30 +378,29 @@ TEST(Consolidation, DISABLED_SeedsDoublyDrainedColumnWithinTwoPercentOfLoad)
   EXPECT_LT(r.max_error[1], 0.02);
 }
 
-// Found on 25 December while looking for why the doubly drained column
-// misses 2 % at T_v = 0.1: its error grows as k falls at a fixed T_v (dp =
-// 2 mm, T_v = 0.5: 1.7 % of u0 at k = 3e-5 m/s, 4.1 % at 1.5e-5, 7.6 % at
-// 7.5e-6; the same without the density diffusion and without the mirrored
-// floor; no water particle crossed the floor): the excess decays faster
-// than Terzaghi's by 1.7-1.9 per second of physical time whatever k.  The
-// singly drained column does the same (dp = 5 mm, T_v = 0.5: 4.7 % at k =
-// 3e-5, 93 % at 1.875e-6 m/s).  Without any excess (this test: the column
-// at rest, the skeleton carrying the surcharge, k = 1.875e-6 m/s, dp = 5
-// mm, T_v of the drainage path H) the pore pressure stays within 6 % of u0
-// (70 Pa) for 1.3 s (T_v = 0.2), then falls uniformly across the column and
-// linearly with depth, by about 650 Pa per second at the floor: max |u| 39,
-// 72 and 100 % of u0 at T_v = 0.3, 0.4, 0.5 (1.96, 2.61, 3.27 s; 201 809
-// steps, 101 s on 2 threads).  Over the bottom 30 mm the soil
-// dilates (porosity 0.400001 -> 0.400243, its density -0.04 %) while the
-// pore water's partial density rises (water flows in, but not fast enough
-// at this k): undrained, a dilation of 2.4e-4 would take K_w / n times it
-// (3.8 kPa) off the pore pressure.  With the soil's artificial viscosity alpha
-// = 0.5 or 1 instead of 2 the porosity stays within 6e-5 but the pore pressure
-// wanders by 0.2-0.5 u0 (250-600 Pa) from 0.65 s on.  The soil's own
-// velocity noise (a volumetric strain of 1e-5 is 160 Pa of pore pressure
-// when the water cannot drain) is not damped at low k; the checks above
-// pass at k = 3e-5 m/s because the pore water drains it within the time
-// they run.  Cause of the dilation not found, hence disabled.
+// Found on 25 December while looking for why the doubly drained column misses 2
+// % at T_v = 0.1: its error grows as k falls at a fixed T_v (dp = 2 mm, T_v =
+// 0.5: 1.7 % of u0 at k = 3e-5 m/s, 4.1 % at 1.5e-5, 7.6 % at 7.5e-6; the same
+// without the density diffusion and without the mirrored floor; no water
+// particle crossed the floor): the excess decays faster than Terzaghi's by
+// 1.7-1.9 per second of physical time whatever k.  The singly drained column
+// does the same (dp = 5 mm, T_v = 0.5: 4.7 % at k = 3e-5, 93 % at 1.875e-6
+// m/s).  Without any excess (this test: the column at rest, the skeleton
+// carrying the surcharge, k = 1.875e-6 m/s, dp = 5 mm, T_v of the drainage path
+// H) the pore pressure stays within 6 % of u0 (70 Pa) for 1.3 s (T_v = 0.2),
+// then falls uniformly across the column and linearly with depth, by about 650
+// Pa per second at the floor: max |u| 39, 72 and 100 % of u0 at T_v = 0.3, 0.4,
+// 0.5 (1.96, 2.61, 3.27 s; 201 809 steps, 101 s on 2 threads).  Over the bottom
+// 30 mm the soil dilates (porosity 0.400001 -> 0.400243, its density -0.04 %)
+// while the pore water's partial density rises (water flows in, but not fast
+// enough at this k): undrained, a dilation of 2.4e-4 would take K_w / n times
+// it (3.8 kPa) off the pore pressure.  With the soil's artificial viscosity
+// alpha = 0.5 or 1 instead of 2 the porosity stays within 6e-5 but the pore
+// pressure wanders by 0.2-0.5 u0 (250-600 Pa) from 0.65 s on.  The soil's own
+// velocity noise (a volumetric strain of 1e-5 is 160 Pa of pore pressure when
+// the water cannot drain) is not damped at low k; the checks above pass at k =
+// 3e-5 m/s because the pore water drains it within the time they run.  Cause of
+// the dilation not found, hence disabled.
 TEST(Consolidation, DISABLED_ColumnAtRestKeepsItsPorePressureAtLowPermeability)
 {
   const auto r = run_consolidation({0.1, 0.2, 0.3, 0.4, 0.5},
