@@ -380,7 +380,8 @@ TEST(Consolidation, DISABLED_SeedsDoublyDrainedColumnWithinTwoPercentOfLoad)
 
 // Found on 25 December while looking for why the doubly drained column
 // misses 2 % at T_v = 0.1: its error grows as k falls at a fixed T_v (dp
-// = 2 mm, T_v = 0.5: 1.7 % of u0 at k = 3e-5 m/s, 4.1 % at 1.5e-5, 7.6 % at 7.5e-6; the same
+// = 2 mm, T_v = 0.5: 1.7 % of u0 at k = 3e-5 m/s, 4.1 % at 1.5e-5, 7.6 %
+// at 7.5e-6; the same
 // without the density diffusion and without the mirrored floor; no water
 // particle crossed the floor): the excess decays faster than Terzaghi's by
 // 1.7-1.9 per second of physical time whatever k.  The singly drained column
