@@ -231,11 +231,10 @@ namespace seepfail::sph
     // Drucker-Prager update of P3 2.4.4-2.4.7.  The pore pressure at a soil
     // particle is the Shepard interpolation of the fluid and wall pressures
     // (P3 eq. 2.1.5, "substituted into Eq. (2.1.5)" of P3 2.5).
-    const std::size_t n    = ps.size();
-    const double      h0   = prm.h_factor * prm.dp;
-    const std::size_t cap  = nbr_cap;
-    const double      pb   = prm.background_pressure;
-    const double      dmin = 0.05 * prm.dp;
+    const std::size_t n   = ps.size();
+    const double      h0  = prm.h_factor * prm.dp;
+    const std::size_t cap = nbr_cap;
+    const double      pb  = prm.background_pressure;
     soil_wave_speed.resize(n);
     volume.resize(n);
 #pragma omp parallel for schedule(static) if (n > parallel_threshold)
@@ -286,24 +285,12 @@ namespace seepfail::sph
             const Vec<dim> grad = double(F[q]) * rij;
             const double   Vj   = volume[j];
             const double   w    = W[q];
-            const Vec<dim> nB   = ps.normal[j];
-            Vec<dim>       viB  = vi;
-            if (nB.squaredNorm() > 0)
-              {
-                const double d_a = std::max(rij.dot(nB) - ps.depth[j], dmin);
-                const double beta =
-                  std::min(prm.beta_max, 1.0 + ps.depth[j] / d_a);
-                // Rough wall: no slip (P3 eq. 2.7.1); friction-free: only
-                // the normal part; Coulomb: the soil slips by 1 - lambda of
-                // its tangential speed.
-                const double lambda = wall_shear_fraction(
-                  j,
-                  Eigen::Matrix<double, dim, dim>(
-                    ps.stress[i].template topLeftCorner<dim, dim>()),
-                  nB);
-                const Vec<dim> vn = vi.dot(nB) * nB;
-                viB               = beta * (vn + lambda * (vi - vn));
-              }
+            // Rough wall: no slip (P3 eq. 2.7.1); friction-free: only the
+            // normal part; Coulomb: the soil slips by 1 - lambda of its
+            // tangential speed.
+            const Vec<dim> viB = ps.normal[j].squaredNorm() > 0
+                                   ? soil_wall_velocity(i, j, vi, rij)
+                                   : vi;
             L -= Vj * viB * grad.transpose();
             p_num += Vj * ps.p[j] * w;
             p_den += Vj * w;

@@ -592,18 +592,7 @@ namespace seepfail::sph
                     // (porosity +2.9e-5 in 2 s, +2.4e-4 in 3.3 s in a
                     // column at rest at k = 1.9e-6 m/s; 3.4e-6 in 2 s with
                     // the two alike; tests/sph/consolidation_test.cc).
-                    const Vec<dim> nB = ps.normal[j];
-                    const double   d_a =
-                      std::max(rij.dot(nB) - ps.depth[j], 0.05 * prm.dp);
-                    const double beta =
-                      std::min(prm.beta_max, 1.0 + ps.depth[j] / d_a);
-                    const double lambda = wall_shear_fraction(
-                      j,
-                      Eigen::Matrix<double, dim, dim>(
-                        ps.stress[i].template topLeftCorner<dim, dim>()),
-                      nB);
-                    const Vec<dim> vn = vi.dot(nB) * nB;
-                    vij               = beta * (vn + lambda * (vi - vn));
+                    vij = soil_wall_velocity(i, j, vi, rij);
                   }
               sum += V[j] * F * vij.dot(rij);
             }

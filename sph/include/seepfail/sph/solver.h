@@ -516,6 +516,31 @@ namespace seepfail::sph
       const double limit = prm.soil_wall_friction * -sn;
       return tau <= limit ? 1.0 : limit / tau;
     }
+    /** The velocity that soil particle @p i (velocity @p vi, at @p rij =
+     *  x_i - x_j from boundary particle @p j with a normal) sees at @p j:
+     *  the Morris / Takeda extrapolation beta (v_n + lambda v_t), beta = 1
+     *  + d_B / d_a up to SolverParameters::beta_max (P3 eqs. 2.7.1-2.7.2),
+     *  lambda the wall's share of the shear (wall_shear_fraction(): rough
+     *  1, no slip; friction-free 0, only the normal part; Coulomb between).
+     *  The soil's stress (soil_stress()) and its density (the continuity
+     *  pass) both take it. */
+    Vec<dim>
+    soil_wall_velocity(const std::size_t i,
+                       const std::size_t j,
+                       const Vec<dim>   &vi,
+                       const Vec<dim>   &rij) const
+    {
+      const Vec<dim> nB   = ps.normal[j];
+      const double   d_a  = std::max(rij.dot(nB) - ps.depth[j], 0.05 * prm.dp);
+      const double   beta = std::min(prm.beta_max, 1.0 + ps.depth[j] / d_a);
+      const double   lambda =
+        wall_shear_fraction(j,
+                            Eigen::Matrix<double, dim, dim>(
+                              ps.stress[i].template topLeftCorner<dim, dim>()),
+                            nB);
+      const Vec<dim> vn = vi.dot(nB) * nB;
+      return beta * (vn + lambda * (vi - vn));
+    }
     [[noreturn]] void
     fail(const std::string &what, std::size_t particle) const;
 
