@@ -578,22 +578,7 @@ namespace seepfail::sph
                   layer_class[j] == 2 || (soil_i != 0 && layer_class[j] == 3);
               else
                 at_rest = ps.kind[j] == ParticleKind::wall;
-              Vec<dim> vij = at_rest ? vi : Vec<dim>(vi - ps.v[j]);
-              if constexpr (with_soil)
-                if (soil_i != 0 && layer_class[j] >= 2 &&
-                    ps.normal[j].squaredNorm() > 0)
-                  {
-                    // The soil's density sees a wall as its stress does
-                    // (soil_stress()): the Morris / Takeda extrapolated
-                    // velocity, beta (v_n + lambda v_t), P3 eqs.
-                    // 2.7.1-2.7.2, not a wall at rest.  With a wall at rest
-                    // here and the extrapolated one in the stress, the
-                    // velocity noise of the soil beside a floor dilated it
-                    // (porosity +2.9e-5 in 2 s, +2.4e-4 in 3.3 s in a
-                    // column at rest at k = 1.9e-6 m/s; 3.4e-6 in 2 s with
-                    // the two alike; tests/sph/consolidation_test.cc).
-                    vij = soil_wall_velocity(i, j, vi, rij);
-                  }
+              const Vec<dim> vij = at_rest ? vi : Vec<dim>(vi - ps.v[j]);
               sum += V[j] * F * vij.dot(rij);
             }
         if constexpr (with_soil)

@@ -281,16 +281,11 @@ namespace
 // The target of the seed (P3 3.3.1): max |u / u0 - closed form| < 2 % of u0
 // at T_v = 0.1 and 0.5, here at dp = 2 mm (50 rows) with the pore water's
 // delta-SPH density diffusion (delta = 0.1, SolverParameters::
-// pore_water_density_diffusion).  Measured (Release, one core, 31 532 steps
-// to T_v = 0.5, 73 s; since 25 December, with the soil's density seeing
-// walls as its stress does, continuity_pass() in solver.cc): T_v = 0.1 max
-// 1.88 %, mean 0.99 % of u0; T_v = 0.5 max 1.25 %, mean 0.70 % (between
-// them, not part of the target: T_v = 0.2 max 2.8 %, 0.3 max 2.8 %).  The
-// same at dp = 5 mm: 4.0 % / 0.61 % (T_v 0.2: 5.1 %, 0.3: 3.0 %).  Before
-// that change: 1.87 / 0.94 % at dp = 2 mm (T_v 0.2 and 0.3: 2.6, 2.5 %) and
-// 3.8 / 4.7 % at 5 mm: the coarse column's late excess had drifted low (a
-// drift that grows with the physical time, see the last test below); at 2.5
-// mm: 2.09 % / 1.07 % (T_v = 0.2: 3.4 %; a fit of T_v
+// pore_water_density_diffusion).  Measured (Release, one core, 31 531 steps
+// to T_v = 0.5, 80 s): T_v = 0.1 max 1.87 %, mean 0.98 % of u0; T_v = 0.5
+// max 0.94 %, mean 0.52 % (between them, not part of the target: T_v = 0.2
+// max 2.6 %, 0.3 max 2.5 %).  The same at dp = 5 mm: 3.8 % / 4.7 % (T_v
+// 0.2: 5.2 %); at 2.5 mm: 2.09 % / 1.07 % (T_v = 0.2: 3.4 %; a fit of T_v
 // to the profile gives 0.956 T_v there, the consolidation 4 % slow).  Without
 // the diffusion, dp = 5 mm gave 4.5 % / 7.5 % and dp = 2.5 mm 6.6 % / 24 %: a
 // row-to-row saw-tooth of the pore pressure (the zero-energy mode of the
@@ -313,13 +308,10 @@ TEST(Consolidation, TerzaghiExcessPorePressureWithinTwoPercentOfLoad)
   EXPECT_LT(fine.max_error[0], 0.02);
   EXPECT_LT(fine.max_error[3], 0.02);
   EXPECT_LT(fine.max_dt_gap, 1e-12);
-  // Converging with dp: the same column at dp = 5 mm is further off at T_v
-  // = 0.1 to 0.3.  At T_v = 0.5 both are within the target, the coarse one
-  // the closer (0.61 against 1.25 %).
+  // Converging with dp: the same column at dp = 5 mm is further off.
   const auto coarse = run_consolidation({0.1, 0.2, 0.3, 0.5}, 0.005, 0.1);
-  for (std::size_t k = 0; k < 3; ++k)
+  for (std::size_t k = 0; k < 4; ++k)
     EXPECT_LT(fine.max_error[k], coarse.max_error[k]) << "T_v index " << k;
-  EXPECT_LT(coarse.max_error[3], 0.02);
 }
 
 // The diffusion's purpose (dp = 5 mm, T_v = 0.5): without it the pore
@@ -353,20 +345,17 @@ TEST(Consolidation, LoadedColumnRunsAtTheAcousticStep)
 // (drainage path H / 2).  The floor's layer holds the hydrostatic pressure
 // at the floor itself ('; mirrored', PressureBoundary::mirrored).  With
 // the diffusion (delta = 0.1), max error over the rows, T_v = 0.1 / 0.2 /
-// 0.3 / 0.5: dp = 5 mm 3.4 / 2.2 / 3.2 / 1.5 % of u0, 2.5 mm 3.1 / 2.1 /
-// 1.3 / 2.1 %, 2 mm 2.4 % at 0.1, 1.7 % at 0.5 (since 25 December, the
-// soil's density seeing walls as its stress does; before, dp = 5 mm 3.2 /
-// 2.6 / 3.7 / 3.5 %, the finer columns within 0.1 % of today's).  With the
-// hydrostatic pressure at the layer's particles instead (before 24 December): 5
-// mm 8.8 / 6.6 / 4.7 / 3.2 %, 2.5 mm 5.3 / 4.9 / 3.9 / 2.2 %, 2 mm 4.1 % and
+// 0.3 / 0.5: dp = 5 mm 3.2 / 2.6 / 3.7 / 3.5 % of u0, 2.5 mm 3.1 / 2.1 /
+// 1.4 / 2.1 %, 2 mm 2.4 % at 0.1, 1.7 % at 0.5.  With the hydrostatic
+// pressure at the layer's particles instead (before 24 December): 5 mm
+// 8.8 / 6.6 / 4.7 / 3.2 %, 2.5 mm 5.3 / 4.9 / 3.9 / 2.2 %, 2 mm 4.1 % and
 // 1.3 %: the rows by the floor lagged (at dp = 5 mm, T_v = 0.1: 0.145
 // against 0.061 u0 in the bottom row, now 0.058), as if the drained face
 // were about half a spacing below the floor, into the layer.  Checked
-// here: the error falls with dp at T_v = 0.1 to 0.3 (at 0.5 the coarse
-// column is the closer, 1.5 against 2.1 %), stays below 3.5 % at dp = 2.5
-// mm, and the mirrored floor beats the unmirrored one at T_v = 0.1.  The 2 %
-// target in this set-up is not reached at dp = 2 mm at T_v = 0.1 (the disabled
-// test below).
+// here: the error falls with dp, stays below 3.5 % at dp = 2.5 mm, and the
+// mirrored floor beats the unmirrored one at T_v = 0.1.  The 2 % target in
+// this set-up is not reached at dp = 2 mm at T_v = 0.1 (the disabled test
+// below).
 TEST(Consolidation, SeedsDoublyDrainedColumnConvergesWithDp)
 {
   const std::vector<double> Tv     = {0.1, 0.2, 0.3, 0.5};
@@ -374,10 +363,7 @@ TEST(Consolidation, SeedsDoublyDrainedColumnConvergesWithDp)
   const auto                fine   = run_consolidation(Tv, 0.0025, 0.1, true);
   for (std::size_t k = 0; k < Tv.size(); ++k)
     {
-      if (Tv[k] < 0.4)
-        {
-          EXPECT_LT(fine.max_error[k], coarse.max_error[k]) << "T_v " << Tv[k];
-        }
+      EXPECT_LT(fine.max_error[k], coarse.max_error[k]) << "T_v " << Tv[k];
       EXPECT_LT(fine.max_error[k], 0.035) << "T_v " << Tv[k];
     }
   EXPECT_LT(fine.max_dt_gap, 1e-12);
@@ -393,35 +379,39 @@ TEST(Consolidation, DISABLED_SeedsDoublyDrainedColumnWithinTwoPercentOfLoad)
 }
 
 // Found on 25 December while looking for why the doubly drained column
-// misses 2 % at T_v = 0.1: its error grew as k fell at a fixed T_v (dp = 2
-// mm, T_v = 0.5: 1.7 % of u0 at k = 3e-5 m/s, 4.1 % at 1.5e-5, 7.6 % at
-// 7.5e-6; the same without the density diffusion and without the mirrored
-// floor; no water particle crossed the floor): the excess decayed faster
-// than Terzaghi's by 1.7-1.9 per second of physical time whatever k.  The
-// singly drained column did the same (dp = 5 mm, T_v = 0.5: 4.7 % at k =
-// 3e-5, 93 % at 1.875e-6 m/s).  This test: the column at rest (no excess,
-// the skeleton carrying the surcharge), k = 1.875e-6 m/s, dp = 5 mm, T_v of
-// the drainage path H (T_v = 0.1 is 0.65 s; 201 799 steps to T_v = 0.5, 74
-// s on one core).  Its pore pressure stayed within 6 % of u0 (70 Pa) for
-// 1.3 s, then fell uniformly across the column and linearly with depth, by
-// about 650 Pa per second at the floor: max |u| 39, 72 and 100 % of u0 at
-// T_v = 0.3, 0.4, 0.5.  Over the bottom 30 mm the soil dilated (porosity
-// 0.400001 -> 0.400029 at 1.96 s, 0.400243 at 3.27 s) faster than the pore
-// water could flow in; undrained, a dilation of 2.4e-4 takes K_w / n times
-// it (3.8 kPa) off the pore pressure.  The soil's density then saw the
-// walls at rest while its stress saw the Morris / Takeda extrapolated
-// velocity; with the two alike (continuity_pass(), solver.cc) the bottom
-// porosity is 0.4000034 at 1.96 s and the max |u| 5.8, 5.6, 14.9, 36.4,
-// 27.1 % of u0 at T_v = 0.1 to 0.5: the drift is smaller and later, but
-// there.  (The wall's extrapolation matters: with beta = 1 in the stress
-// the bottom soil dilated ten times faster.  With the soil's artificial
-// viscosity alpha = 0.5 or 1 instead of 2 the porosity drifted less but
-// the pore pressure wandered by 0.2-0.5 u0 from 0.65 s on.)  A volumetric
-// strain of 1e-5 of the skeleton is 160 Pa of pore pressure when the water
-// cannot drain, so the soil's velocity noise is not damped at low k; the
-// checks above pass at k = 3e-5 m/s, where the pore water drains it within
-// the time they run.  Cause of the remaining drift not found, hence
-// disabled.
+// misses 2 % at T_v = 0.1: its error grows as k falls at a fixed T_v (dp
+// = 2 mm, T_v = 0.5: 1.7 % of u0 at k = 3e-5 m/s, 4.1 % at 1.5e-5, 7.6 %
+// at 7.5e-6; the same
+// without the density diffusion and without the mirrored floor; no water
+// particle crossed the floor): the excess decays faster than Terzaghi's by
+// 1.7-1.9 per second of physical time whatever k.  The singly drained column
+// does the same (dp = 5 mm, T_v = 0.5: 4.7 % at k = 3e-5, 93 % at 1.875e-6
+// m/s).  Without any excess (this test: the column at rest, the skeleton
+// carrying the surcharge, k = 1.875e-6 m/s, dp = 5 mm, T_v of the drainage path
+// H) the pore pressure stays within 6 % of u0 (70 Pa) for 1.3 s (T_v = 0.2),
+// then falls uniformly across the column and linearly with depth, by about 650
+// Pa per second at the floor: max |u| 39, 72 and 100 % of u0 at T_v = 0.3, 0.4,
+// 0.5 (1.96, 2.61, 3.27 s; 201 809 steps, 101 s on 2 threads).  Over the bottom
+// 30 mm the soil dilates (porosity 0.400001 -> 0.400243, its density -0.04 %)
+// while the pore water's partial density rises (water flows in, but not fast
+// enough at this k): undrained, a dilation of 2.4e-4 would take K_w / n times
+// it (3.8 kPa) off the pore pressure.  With the soil's artificial viscosity
+// alpha = 0.5 or 1 instead of 2 the porosity stays within 6e-5 but the pore
+// pressure wanders by 0.2-0.5 u0 (250-600 Pa) from 0.65 s on.  The soil's own
+// velocity noise (a volumetric strain of 1e-5 is 160 Pa of pore pressure when
+// the water cannot drain) is not damped at low k; the checks above pass at k =
+// 3e-5 m/s because the pore water drains it within the time they run.
+// Tried (25 December): the soil's density seeing walls with the Morris /
+// Takeda extrapolated velocity beta (v_n + lambda v_t), as its stress does
+// (Solver::soil_wall_velocity()), instead of at rest.  Here the bottom
+// porosity was then 0.4000034 at 1.96 s instead of 0.4000289, max |u| 5.8,
+// 5.6, 14.9, 36.4, 27.1 % at T_v = 0.1-0.5; but the saturated soil column
+// with the shipped cases' filters (soil_column_test.cc,
+// WithTheCaseFilesFiltersHoldsForOneSecond) went from a mean |sigma'_v /
+// (gamma' z) - 1| of 0.90, 0.39, 0.33 % to 1.35, 0.99, 0.86 % at 0.5, 1,
+// 1.5 s (its pore pressure 1.57 -> 1.93 % off at 0.5 s), and the singly
+// drained column at dp = 2 mm from 0.94 to 1.25 % at T_v = 0.5, so it was
+// left out.  Cause of the dilation not found, hence disabled.
 TEST(Consolidation, DISABLED_ColumnAtRestKeepsItsPorePressureAtLowPermeability)
 {
   const auto r = run_consolidation({0.1, 0.2, 0.3, 0.4, 0.5},
