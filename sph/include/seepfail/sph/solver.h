@@ -522,8 +522,10 @@ namespace seepfail::sph
      *  + d_B / d_a up to SolverParameters::beta_max (P3 eqs. 2.7.1-2.7.2),
      *  lambda the wall's share of the shear (wall_shear_fraction(): rough
      *  1, no slip; friction-free 0, only the normal part; Coulomb between).
-     *  The soil's stress (soil_stress()) and its density (the continuity
-     *  pass) both take it. */
+     *  The soil's stress takes it (soil_stress()); its density sees walls
+     *  at rest (the continuity pass: with this velocity there, tried on 25
+     *  December, a filtered soil column at rest went further off,
+     *  tests/sph/consolidation_test.cc). */
     Vec<dim>
     soil_wall_velocity(const std::size_t i,
                        const std::size_t j,
