@@ -128,6 +128,8 @@ namespace seepfail::sph
         // state: rebuild them from it (pressures and porosities are stored).
         continuity(0.0);
         soil_stress(0.0);
+        // The terms the last closing kick kept are not those of this state.
+        drag_terms_valid = false;
       }
   }
 

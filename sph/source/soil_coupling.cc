@@ -34,6 +34,22 @@ namespace seepfail::sph
     /** Porosities are kept in [n_min, 1]: a crushed soil still has pores. */
     constexpr double n_min = 0.02;
 
+    /** M += a b^T, entry by entry.  Eigen's M += a * b.transpose() built
+     *  the product in a temporary on the stack that the next pair read back
+     *  at once (a stalled store-to-load forward per pair): the velocity
+     *  gradient loop of soil_stress() took 4.3 of the 37 ms of a step of
+     *  `seepfail bench sph`'s soil block. */
+    template <int dim>
+    inline void
+    add_outer(Eigen::Matrix<double, dim, dim> &M,
+              const Vec<dim>                  &a,
+              const Vec<dim>                  &b)
+    {
+      for (int r = 0; r < dim; ++r)
+        for (int c = 0; c < dim; ++c)
+          M(r, c) += a[r] * b[c];
+    }
+
     /**
      * Linear moving-least-squares fit at particle @p i of a field over the
      * neighbours in @p list that @p include accepts (Dilts 1999; Nguyen et
@@ -264,7 +280,7 @@ namespace seepfail::sph
               continue;
             const std::uint32_t j    = list[q];
             const Vec<dim>      grad = double(F[q]) * (xi - ps.x[j]);
-            L += volume[j] * (ps.v[j] - vi) * grad.transpose();
+            add_outer<dim>(L, volume[j] * (ps.v[j] - vi), grad);
           }
         for (std::uint32_t q = layer_end; q < fluid_end; ++q)
           {
@@ -291,7 +307,7 @@ namespace seepfail::sph
             const Vec<dim> viB = ps.normal[j].squaredNorm() > 0
                                    ? soil_wall_velocity(i, j, vi, rij)
                                    : vi;
-            L -= Vj * viB * grad.transpose();
+            add_outer<dim>(L, Vec<dim>(-Vj * viB), grad);
             p_num += Vj * ps.p[j] * w;
             p_den += Vj * w;
           }
@@ -747,7 +763,7 @@ namespace seepfail::sph
 
   template <int dim>
   void
-  Solver<dim>::kick_with_drag(const double half_dt)
+  Solver<dim>::kick_with_drag(const double half_dt, const bool closing)
   {
     // Half kick v += dt/2 a with the drag f = n^2 rho_w g / k (v_s - v_w)
     // (P3 eqs. 2.5.1-2.5.2) relaxed exactly (relax_drag_exactly, drag.h):
@@ -758,6 +774,17 @@ namespace seepfail::sph
     // exp(-lambda dt).  No time-step limit for any k: for lambda dt >> 1 the
     // slip is Darcy's.  All particles are updated from the velocities
     // before the kick (Jacobi), so the result does not depend on the order.
+    //
+    // Between a step's closing kick and the next step's opening kick only
+    // the velocities change (the pair list, volumes, masses, accelerations
+    // and permeabilities are those of the same force evaluation), so the
+    // closing kick keeps its terms (drag_terms) and the opening kick
+    // gathers only the other layer's velocity: it no longer sums the own
+    // layer's coverage nor gathers the other layer's masses, accelerations
+    // and permeabilities.  The result is the same to the last bit as
+    // evaluating the terms again (the capillary rise's diagnostics and
+    // checkpoint compared); the soil block of `seepfail bench sph` spends
+    // 0.8 ms less of its 34 ms step in the kicks.
     using K               = CubicSplineKernel<dim>;
     const std::size_t n   = ps.size();
     const double      h0  = prm.h_factor * prm.dp;
@@ -772,6 +799,10 @@ namespace seepfail::sph
           break;
         }
     kick_scratch.resize(n);
+    const bool reuse = !closing && drag_terms_valid && drag_terms.size() == n;
+    drag_terms_valid = false;
+    if (closing)
+      drag_terms.resize(n);
 #pragma omp parallel for schedule(static) if (n > parallel_threshold)
     for (std::size_t i = 0; i < n; ++i)
       {
@@ -793,16 +824,51 @@ namespace seepfail::sph
           }
         const std::uint32_t *list = nbr.data() + i * cap;
         const float         *W    = pair_w.data() + i * cap;
+        // Own layer, other layer, boundaries (Solver::nbr_layer_end).
+        const std::uint32_t layer_end = nbr_layer_end[i],
+                            fluid_end = nbr_fluid_end[i];
+        // Relaxes the slip of i and the other layer (velocity v_o), given
+        // the terms d, into v_new.
+        const auto relax = [&](const DragTerms &d, const Vec<dim> &v_o) {
+          Vec<dim> v_s = soil_i ? ps.v[i] : v_o, v_f = soil_i ? v_o : ps.v[i];
+          const Vec<dim> a_s = soil_i ? ps.a[i] : d.a_other,
+                         a_f = soil_i ? d.a_other : ps.a[i];
+          const double rs    = soil_i ? ps.rho[i] : d.rho_other,
+                       rf    = soil_i ? d.rho_other : ps.rho[i];
+          relax_drag_exactly<dim>(rs, rf, d.beta, v_s, v_f, a_s, a_f, half_dt);
+          v_new = soil_i ? v_s : v_f;
+        };
+        if (reuse)
+          {
+            const DragTerms &d = drag_terms[i];
+            if (d.active)
+              {
+                // The velocity sum of the closing kick's loop, term for
+                // term.
+                Vec<dim> v_sum = Vec<dim>::Zero();
+                for (std::uint32_t q = layer_end; q < fluid_end; ++q)
+                  {
+                    if (W[q] == 0.0f)
+                      continue;
+                    const std::uint32_t j = list[q];
+                    if (soil_i &&
+                        !(phase_table[ps.phase[j]].soil_drag_factor > 0))
+                      continue;
+                    v_sum += (volume[j] * double(W[q])) * ps.v[j];
+                  }
+                relax(d, Vec<dim>(v_sum / d.s_other));
+              }
+            kick_scratch[i] = v_new;
+            continue;
+          }
         // The drag n^2 rho_w g / k is the water's, for every pore fluid
         // (scaled by the fluid's factor): rho_w is the water's density.
         double s_other = 0, rho_other = 0, k_sum = 0, f_sum = 0,
                rho_w0 =
                  ph_i.model == PhaseModel::tait_water ? ph_i.rho0 : water_rho0;
-        double   s_fluid = soil_i ? 0.0 : volume[i] * w0;
-        Vec<dim> v_sum = Vec<dim>::Zero(), a_sum = Vec<dim>::Zero();
-        // Own layer, other layer, boundaries (Solver::nbr_layer_end).
-        const std::uint32_t layer_end = nbr_layer_end[i],
-                            fluid_end = nbr_fluid_end[i];
+        double    s_fluid = soil_i ? 0.0 : volume[i] * w0;
+        Vec<dim>  v_sum = Vec<dim>::Zero(), a_sum = Vec<dim>::Zero();
+        DragTerms d;
         if (!soil_i)
           for (std::uint32_t q = 0; q < layer_end; ++q)
             s_fluid += volume[list[q]] * double(W[q]);
@@ -830,8 +896,7 @@ namespace seepfail::sph
           }
         if (s_other > 0 && rho_other > 0)
           {
-            const Vec<dim> v_o = v_sum / s_other, a_o = a_sum / s_other;
-            const double   k = soil_i ? ps.permeability[i] : k_sum / s_other;
+            const double k = soil_i ? ps.permeability[i] : k_sum / s_other;
             // Toward the edge of the soil the drag fades with the soil's
             // coverage of the fluid particle's kernel.
             const double chi =
@@ -841,11 +906,9 @@ namespace seepfail::sph
             // alone).
             const double factor =
               soil_i ? f_sum / s_other : ph_i.soil_drag_factor;
-            const double beta =
-              chi * factor * drag_coefficient(ps.porosity[i], rho_w0, k);
-            Vec<dim> v_s = soil_i ? ps.v[i] : v_o, v_f = soil_i ? v_o : ps.v[i];
-            const Vec<dim> a_s = soil_i ? ps.a[i] : a_o,
-                           a_f = soil_i ? a_o : ps.a[i];
+            d.beta = chi * factor * drag_coefficient(ps.porosity[i], rho_w0, k);
+            d.a_other = a_sum / s_other;
+            d.s_other = s_other;
             // The other layer's partial density as a Shepard average, like
             // its velocity and acceleration: a raw kernel sum is truncated
             // next to walls, pressure layers and the soil's edge, so that the
@@ -855,14 +918,15 @@ namespace seepfail::sph
             // dt |a| independent of k (darcy_column_test.cc, side walls: q
             // = 1.5e-7 m/s for k i = 5e-11 m/s, +294 % at k = 1e-7 m/s;
             // -1.5 % with this average).  The drag fades there by chi.
-            const double rho_o = rho_other / s_other;
-            const double rs    = soil_i ? ps.rho[i] : rho_o,
-                         rf    = soil_i ? rho_o : ps.rho[i];
-            relax_drag_exactly<dim>(rs, rf, beta, v_s, v_f, a_s, a_f, half_dt);
-            v_new = soil_i ? v_s : v_f;
+            d.rho_other = rho_other / s_other;
+            d.active    = true;
+            relax(d, Vec<dim>(v_sum / s_other));
           }
+        if (closing)
+          drag_terms[i] = d;
         kick_scratch[i] = v_new;
       }
+    drag_terms_valid = closing;
     ps.v.swap(kick_scratch);
   }
 
@@ -874,7 +938,7 @@ namespace seepfail::sph
   template void Solver<D>::smooth_pore_water();        \
   template void Solver<D>::diffuse_pore_water(double); \
   template void Solver<D>::soil_stress_gradients();    \
-  template void Solver<D>::kick_with_drag(double);
+  template void Solver<D>::kick_with_drag(double, bool);
   SEEPFAIL_SOIL_INSTANTIATE(2)
   SEEPFAIL_SOIL_INSTANTIATE(3)
 #undef SEEPFAIL_SOIL_INSTANTIATE

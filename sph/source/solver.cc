@@ -175,11 +175,11 @@ namespace seepfail::sph
 
   template <int dim>
   void
-  Solver<dim>::kick(const double half_dt)
+  Solver<dim>::kick(const double half_dt, const bool closing)
   {
     if (has_soil)
       {
-        kick_with_drag(half_dt);
+        kick_with_drag(half_dt, closing);
         return;
       }
     const std::size_t n = ps.size();
@@ -1017,7 +1017,7 @@ namespace seepfail::sph
       {
         // The drag relaxation reads the neighbours' velocities: its own
         // pass before the drift.
-        kick(half);
+        kick(half, false);
 #pragma omp parallel for schedule(static) if (n > parallel_threshold)
         for (std::size_t i = 0; i < n; ++i)
           if (ps.kind[i] != ParticleKind::wall)
@@ -1081,7 +1081,7 @@ namespace seepfail::sph
     const double t3 = now();
     interactions();
     const double t4 = now();
-    kick(half);
+    kick(half, true);
     check_state("the force evaluation");
     compute_time_step();
     if (!(dt >= prm.min_time_step))

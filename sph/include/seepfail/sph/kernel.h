@@ -76,7 +76,10 @@ namespace seepfail::sph
       return 0.0;
     }
 
-    /** @brief shape(S) and d(shape)/dS together (one branch), S < 2. */
+    /** @brief shape(S) and d(shape)/dS together (one branch), S < 2.
+     *  Multiplies by 1/6 where shape() divides (a division less per pair
+     *  in the soil run's pair search, -0.7 ms of the soil block's 35 ms
+     *  step in `seepfail bench sph`; W differs in the last bit). */
     static void
     shape_and_derivative(const double s, double &w, double &dw)
     {
@@ -88,7 +91,7 @@ namespace seepfail::sph
       else
         {
           const double t = 2.0 - s;
-          w              = t * t * t / 6.0;
+          w              = t * t * t * (1.0 / 6.0);
           dw             = -0.5 * t * t;
         }
     }

@@ -410,8 +410,10 @@ namespace seepfail::sph
     fluid_interactions();
     void
     compute_time_step();
+    /** Half kick.  @p closing: the step's second, whose drag terms the
+     *  next step's first kick reuses (kick_with_drag()). */
     void
-    kick(double half_dt);
+    kick(double half_dt, bool closing);
 
     /** @name Soil layer (soil_coupling.cc, P3 2.4-2.5)
      *  Run only when the phase table has a soil phase. */
@@ -449,7 +451,7 @@ namespace seepfail::sph
     diffuse_pore_water(double step_dt);
     /** Half kick with the soil-water drag relaxed exactly. */
     void
-    kick_with_drag(double half_dt);
+    kick_with_drag(double half_dt, bool closing);
     /** Capillary pressure at the edge of the pore water in a soil with
      *  suction, and its reaction on the soil (capillary_suction.cc, P3
      *  2.8); adds to the accelerations of soil_interactions(). */
@@ -624,8 +626,24 @@ namespace seepfail::sph
     std::vector<DruckerPragerSoil> soil_models; ///< per phase (soil only used)
     std::vector<double>            soil_wave_speed; ///< per particle [m/s]
     std::vector<Vec<dim>>          kick_scratch;    ///< new velocities [m/s]
-    std::vector<Tensor3>           stress_scratch;  ///< filtered stress [Pa]
-    bool has_suction = false; ///< a soil phase with suction exists
+    /** Per particle, what a step's closing drag kick found besides the
+     *  other layer's velocity: the next step's opening kick, with the same
+     *  pair list, volumes and accelerations, reuses it (kick_with_drag()).
+     */
+    struct DragTerms
+    {
+      Vec<dim> a_other   = Vec<dim>::Zero(); ///< other layer's Shepard a
+      double   s_other   = 0;                ///< other layer's Shepard sum
+      double   beta      = 0;     ///< drag coefficient, fades included
+      double   rho_other = 0;     ///< other layer's Shepard partial density
+      bool     active    = false; ///< false: no drag on the particle
+    };
+    std::vector<DragTerms> drag_terms;
+    /** drag_terms holds the last closing kick's terms, and nothing that
+     *  they depend on has changed since. */
+    bool                 drag_terms_valid = false;
+    std::vector<Tensor3> stress_scratch; ///< filtered stress [Pa]
+    bool has_suction = false;            ///< a soil phase with suction exists
     /** A phase has a surface tension (surface_tension()). */
     bool has_surface_tension = false;
     /** Per particle: the surface stress Pi of surface_tension() [Pa]. */
