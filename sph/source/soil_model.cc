@@ -89,8 +89,11 @@ namespace seepfail::sph
   double
   DruckerPragerSoil::wave_speed(const double p, const double density) const
   {
-    return std::sqrt((bulk_modulus(p) + 4.0 / 3.0 * shear_modulus(p)) /
-                     density);
+    // P-wave modulus K + 4/3 G = E (1 - nu) / ((1 + nu)(1 - 2 nu)), with
+    // E evaluated once.
+    const double nu = parameters.nu;
+    return std::sqrt(youngs_modulus(p) * (1.0 - nu) /
+                     ((1.0 + nu) * (1.0 - 2.0 * nu) * density));
   }
 
   double
@@ -130,11 +133,13 @@ namespace seepfail::sph
                             const Tensor3 &L,
                             const double   dt) const
   {
-    const Tensor3 D     = 0.5 * (L + L.transpose());
-    const Tensor3 W     = 0.5 * (L - L.transpose());
-    const double  p     = pressure(stress);
-    const double  G     = shear_modulus(p);
-    const double  K     = bulk_modulus(p);
+    const Tensor3 D = 0.5 * (L + L.transpose());
+    const Tensor3 W = 0.5 * (L - L.transpose());
+    const double  p = pressure(stress);
+    // G = E / (2 (1 + nu)), K = E / (3 (1 - 2 nu)), with E evaluated once.
+    const double  E     = youngs_modulus(p);
+    const double  G     = E / (2.0 * (1.0 + parameters.nu));
+    const double  K     = E / (3.0 * (1.0 - 2.0 * parameters.nu));
     const double  tr_D  = D.trace();
     const Tensor3 D_dev = D - tr_D / 3.0 * Tensor3::Identity();
     // Jaumann rate, P3 2.4.7: objective under rigid rotation.
