@@ -1176,9 +1176,45 @@ namespace seepfail::sph
   double
   Solver<dim>::bytes_per_particle() const
   {
+    // Until 25 December this counted only the particle arrays, the grid and
+    // thread_scratch: the pair list (nbr, 160 bytes per particle in the 2D
+    // dam break) and the soil run's kernel values and work arrays were left
+    // out.
+    double     bytes = 0;
+    const auto add   = [&bytes](const auto &v) {
+      bytes += double(v.capacity() *
+                      sizeof(typename std::decay_t<decltype(v)>::value_type));
+    };
+    add(thread_scratch);
+    add(nbr);
+    add(nbr_count);
+    add(nbr_layer_end);
+    add(nbr_fluid_end);
+    for (const auto &g : pair_groups)
+      for (int k = 0; k < 2; ++k)
+        {
+          add(g.j[k]);
+          add(g.w[k]);
+          add(g.f[k]);
+        }
+    add(layer_class);
+    add(pair_w);
+    add(pair_f);
+    add(volume);
+    add(stress_over_rho2);
+    add(fluid_before);
+    add(soil_wave_speed);
+    add(kick_scratch);
+    add(drag_terms);
+    add(stress_scratch);
+    add(surface_stress);
+    add(capillary_force);
+    add(capillary_soil_sum);
+    add(stress_gradient);
+    add(pore_data);
+    add(diffusion_scratch);
     return ps.bytes_per_particle() + grid.bytes_per_particle(ps.size()) +
-           double(thread_scratch.capacity() * sizeof(double)) /
-             std::max<std::size_t>(1, ps.size());
+           bytes / double(std::max<std::size_t>(1, ps.size()));
   }
 
   template class Solver<2>;

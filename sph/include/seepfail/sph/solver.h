@@ -378,7 +378,9 @@ namespace seepfail::sph
     Diagnostics<dim>
     diagnostics() const;
 
-    /** @brief Bytes per particle of the particle arrays and the grid. */
+    /** @brief Bytes per particle of all the solver holds per particle:
+     *  the particle arrays, the grid, the pair list with its kernel values
+     *  and the per-particle work arrays (allocated capacity). */
     double
     bytes_per_particle() const;
 
