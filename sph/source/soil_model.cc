@@ -77,13 +77,13 @@ namespace seepfail::sph
   double
   DruckerPragerSoil::shear_modulus(const double p) const
   {
-    return youngs_modulus(p) / (2.0 * (1.0 + parameters.nu));
+    return shear_of(youngs_modulus(p));
   }
 
   double
   DruckerPragerSoil::bulk_modulus(const double p) const
   {
-    return youngs_modulus(p) / (3.0 * (1.0 - 2.0 * parameters.nu));
+    return bulk_of(youngs_modulus(p));
   }
 
   double
@@ -136,10 +136,10 @@ namespace seepfail::sph
     const Tensor3 D = 0.5 * (L + L.transpose());
     const Tensor3 W = 0.5 * (L - L.transpose());
     const double  p = pressure(stress);
-    // G = E / (2 (1 + nu)), K = E / (3 (1 - 2 nu)), with E evaluated once.
+    // E evaluated once for both moduli.
     const double  E     = youngs_modulus(p);
-    const double  G     = E / (2.0 * (1.0 + parameters.nu));
-    const double  K     = E / (3.0 * (1.0 - 2.0 * parameters.nu));
+    const double  G     = shear_of(E);
+    const double  K     = bulk_of(E);
     const double  tr_D  = D.trace();
     const Tensor3 D_dev = D - tr_D / 3.0 * Tensor3::Identity();
     // Jaumann rate, P3 2.4.7: objective under rigid rotation.

@@ -153,6 +153,18 @@ namespace seepfail::sph
     return_to_yield_surface(Tensor3 &stress) const;
 
   private:
+    /** G = E / (2 (1 + nu)) and K = E / (3 (1 - 2 nu)) of a given E. */
+    double
+    shear_of(const double E) const
+    {
+      return E / (2.0 * (1.0 + parameters.nu));
+    }
+    double
+    bulk_of(const double E) const
+    {
+      return E / (3.0 * (1.0 - 2.0 * parameters.nu));
+    }
+
     SoilParameters parameters;
     double         cone_slope;
   };
