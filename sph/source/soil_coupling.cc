@@ -630,12 +630,11 @@ namespace seepfail::sph
     // passes and the soil does not): a mirror particle with the stress
     // R sigma_i R, R = I - 2 n n^T, so that the shear across the wall
     // cancels (friction-free) and the normal stress pushes back.
-    using Mat              = Eigen::Matrix<double, dim, dim>;
-    const std::size_t n    = ps.size();
-    const double      h0   = prm.h_factor * prm.dp;
-    const std::size_t cap  = nbr_cap;
-    const auto        av   = prm.soil_artificial_viscosity;
-    const double      dmin = 0.05 * prm.dp;
+    using Mat             = Eigen::Matrix<double, dim, dim>;
+    const std::size_t n   = ps.size();
+    const double      h0  = prm.h_factor * prm.dp;
+    const std::size_t cap = nbr_cap;
+    const auto        av  = prm.soil_artificial_viscosity;
     soil_stress_gradients();
     // sigma_j / rho_j^2 once per soil particle, not once per pair (a
     // division and a strided gather of the 3 x 3 stress in the pair loop;
@@ -742,15 +741,9 @@ namespace seepfail::sph
             if (sw.trace() < 0)
               acc += Vj * (si + lambda * sw + (1.0 - lambda) * (R * sw * R)) /
                      rhoi * grad;
-            Vec<dim> viB = vi;
-            if (nB.squaredNorm() > 0)
-              {
-                const double d_a = std::max(rij.dot(nB) - ps.depth[j], dmin);
-                const double beta =
-                  std::min(prm.beta_max, 1.0 + ps.depth[j] / d_a);
-                const Vec<dim> vn = vi.dot(nB) * nB;
-                viB               = beta * (vn + lambda * (vi - vn));
-              }
+            const Vec<dim> viB = nB.squaredNorm() > 0
+                                   ? soil_wall_velocity(j, vi, rij, lambda)
+                                   : vi;
             acc -= rhoi * Vj * av.pi(viB.dot(rij), r2, h0, ci, rhoi) * grad;
             gp += Vj * (ps.p[j] - pi) * grad;
           }

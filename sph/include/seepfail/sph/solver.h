@@ -526,9 +526,10 @@ namespace seepfail::sph
      *  + d_B / d_a up to SolverParameters::beta_max (P3 eqs. 2.7.1-2.7.2),
      *  lambda the wall's share of the shear (wall_shear_fraction(): rough
      *  1, no slip; friction-free 0, only the normal part; Coulomb between).
-     *  The soil's stress takes it (soil_stress()); its density sees walls
-     *  at rest (the continuity pass: with this velocity there, tried on 25
-     *  December, a filtered soil column at rest went further off,
+     *  The soil's stress and its wall viscosity take it (soil_stress(),
+     *  soil_interactions()); its density sees walls at rest (the
+     *  continuity pass: with this velocity there, tried on 25 December, a
+     *  filtered soil column at rest went further off,
      *  tests/sph/consolidation_test.cc). */
     Vec<dim>
     soil_wall_velocity(const std::size_t i,
@@ -536,15 +537,26 @@ namespace seepfail::sph
                        const Vec<dim>   &vi,
                        const Vec<dim>   &rij) const
     {
-      const Vec<dim> nB   = ps.normal[j];
-      const double   d_a  = std::max(rij.dot(nB) - ps.depth[j], 0.05 * prm.dp);
-      const double   beta = std::min(prm.beta_max, 1.0 + ps.depth[j] / d_a);
-      const double   lambda =
+      return soil_wall_velocity(
+        j,
+        vi,
+        rij,
         wall_shear_fraction(j,
                             Eigen::Matrix<double, dim, dim>(
                               ps.stress[i].template topLeftCorner<dim, dim>()),
-                            nB);
-      const Vec<dim> vn = vi.dot(nB) * nB;
+                            ps.normal[j]));
+    }
+    /** The same with the wall's share of the shear @p lambda known. */
+    Vec<dim>
+    soil_wall_velocity(const std::size_t j,
+                       const Vec<dim>   &vi,
+                       const Vec<dim>   &rij,
+                       const double      lambda) const
+    {
+      const Vec<dim> nB   = ps.normal[j];
+      const double   d_a  = std::max(rij.dot(nB) - ps.depth[j], 0.05 * prm.dp);
+      const double   beta = std::min(prm.beta_max, 1.0 + ps.depth[j] / d_a);
+      const Vec<dim> vn   = vi.dot(nB) * nB;
       return beta * (vn + lambda * (vi - vn));
     }
     [[noreturn]] void
