@@ -34,8 +34,23 @@ namespace seepfail::sph
     if (total > 400000000u)
       throw std::runtime_error("neighbour grid of " + std::to_string(total) +
                                " cells is too large: check the domain");
+    cells_per_layer = total;
+    layers          = 1;
     start.assign(total + 1, 0);
     count.assign(total, 0);
+  }
+
+  template <int dim>
+  void
+  CellGrid<dim>::set_layers(const unsigned int n_layers)
+  {
+    if (n_layers < 1 || n_layers > max_layers)
+      throw std::invalid_argument("neighbour grid: 1 to " +
+                                  std::to_string(max_layers) + " layers, not " +
+                                  std::to_string(n_layers));
+    layers = n_layers;
+    start.assign(layers * cells_per_layer + 1, 0);
+    count.assign(layers * cells_per_layer, 0);
   }
 
   template <int dim>
@@ -59,21 +74,46 @@ namespace seepfail::sph
 
   template <int dim>
   void
-  CellGrid<dim>::sort(ParticleSet<dim> &particles)
+  CellGrid<dim>::sort(ParticleSet<dim> &particles, const std::uint8_t *layer)
   {
     const std::size_t n_particles = particles.size();
     cell.resize(n_particles);
     scratch_cell.resize(n_particles);
     order.resize(n_particles);
     const Vec<dim> *x = particles.x.data();
-#pragma omp parallel for schedule(static) if (n_particles > 8192)
+    // The key (layer, cell), layer-major; cell[] keeps the cell alone.
+    const bool           layered = layers > 1 && layer != nullptr;
+    const std::uint32_t *key     = scratch_cell.data();
+    if (layered)
+      {
+        scratch_key.resize(n_particles);
+        key = scratch_key.data();
+      }
+    std::uint8_t bad_layer = 0;
+#pragma omp parallel for schedule(static) \
+  reduction(max                           \
+            : bad_layer) if (n_particles > 8192)
     for (std::size_t i = 0; i < n_particles; ++i)
-      scratch_cell[i] = cell_of(x[i]);
+      {
+        scratch_cell[i] = cell_of(x[i]);
+        if (layered)
+          {
+            const std::uint8_t l = layer[i] < layers ? layer[i] : 0;
+            if (layer[i] >= layers)
+              bad_layer = std::max(bad_layer, layer[i]);
+            scratch_key[i] =
+              scratch_cell[i] + std::uint32_t(l * cells_per_layer);
+          }
+      }
+    if (bad_layer != 0)
+      throw std::invalid_argument("neighbour grid: a particle is in layer " +
+                                  std::to_string(bad_layer) + " of " +
+                                  std::to_string(layers));
 
     // Stable counting sort: serial, O(N + cells), deterministic.
     std::fill(count.begin(), count.end(), 0u);
     for (std::size_t i = 0; i < n_particles; ++i)
-      ++count[scratch_cell[i]];
+      ++count[key[i]];
     std::uint32_t sum = 0;
     for (std::size_t c = 0; c < count.size(); ++c)
       {
@@ -84,7 +124,7 @@ namespace seepfail::sph
     start[count.size()] = sum;
     for (std::size_t i = 0; i < n_particles; ++i)
       {
-        const std::uint32_t dst = count[scratch_cell[i]]++;
+        const std::uint32_t dst = count[key[i]]++;
         order[dst]              = static_cast<std::uint32_t>(i);
         cell[dst]               = scratch_cell[i];
       }
@@ -111,13 +151,14 @@ namespace seepfail::sph
   {
     if (n_particles == 0)
       return 0;
-    const double b =
-      (start.capacity() + count.capacity() + cell.capacity() +
-       order.capacity() + scratch_cell.capacity() + scratch_u32.capacity()) *
-        4.0 +
-      scratch_vec.capacity() * sizeof(Vec<dim>) +
-      scratch_double.capacity() * 8.0 + scratch_u8.capacity() +
-      scratch_kind.capacity() + scratch_tensor.capacity() * sizeof(Tensor3);
+    const double b = (start.capacity() + count.capacity() + cell.capacity() +
+                      order.capacity() + scratch_cell.capacity() +
+                      scratch_key.capacity() + scratch_u32.capacity()) *
+                       4.0 +
+                     scratch_vec.capacity() * sizeof(Vec<dim>) +
+                     scratch_double.capacity() * 8.0 + scratch_u8.capacity() +
+                     scratch_kind.capacity() +
+                     scratch_tensor.capacity() * sizeof(Tensor3);
     return b / double(n_particles);
   }
 

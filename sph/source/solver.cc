@@ -123,6 +123,8 @@ namespace seepfail::sph
                upper,
                CubicSplineKernel<dim>::support(h_max),
                prm.cells_per_support);
+    if (has_soil)
+      grid.set_layers(3);
     // Slots of the pair list: 1.5 times the lattice neighbours in 2 h_max.
     const double reach    = 2.0 * h_max / prm.dp;
     const double expected = dim == 2 ? M_PI * reach * reach
@@ -193,7 +195,29 @@ namespace seepfail::sph
   void
   Solver<dim>::sort_particles()
   {
-    grid.sort(ps);
+    if (!has_soil)
+      {
+        grid.sort(ps);
+        return;
+      }
+    // A soil run sorts by (layer, cell): 0 the pore fluids, 1 the soil, 2
+    // walls and pressure layers (CellGrid::set_layers(); the layer numbers
+    // of layer_class).  continuity_pass() then lists each group of a
+    // particle's pairs by a scan of one layer, without testing each
+    // candidate's layer and without the thread buffers and copies that
+    // grouped the pairs of a mixed scan, and the force loops read one
+    // layer's contiguous data.  The full-domain loose sheet pile ran 4.5 to
+    // 5.6 % faster (34.6-34.8 -> 32.7-33.2 s on 2 threads, the same failure
+    // head and time); `seepfail bench sph`'s static soil block gains in the
+    // forces what its pair search loses (README).
+    const std::size_t n = ps.size();
+    sort_layer.resize(n);
+#pragma omp parallel for schedule(static) if (n > parallel_threshold)
+    for (std::size_t i = 0; i < n; ++i)
+      sort_layer[i] = ps.kind[i] != ParticleKind::fluid ? 2
+                      : soil_phase[ps.phase[i]]         ? 1
+                                                        : 0;
+    grid.sort(ps, sort_layer.data());
   }
 
   template <int dim>
@@ -327,10 +351,14 @@ namespace seepfail::sph
             rho_new[i] = ps.rho[i];
             continue;
           }
-        typename CellGrid<dim>::Ranges ranges;
-        grid.neighbour_ranges(grid.particle_cell(i), ranges);
-        const auto     phase_i = ps.phase[i];
-        const Vec<dim> xi      = ps.x[i];
+        // A phase lies in one layer of the grid (sort_particles()): only
+        // that layer's cells are scanned, in the order of a scan of all.
+        const auto                          phase_i = ps.phase[i];
+        typename CellGrid<dim>::LayerRanges ranges;
+        grid.layer_ranges(grid.particle_cell(i),
+                          has_soil ? soil_phase[phase_i] : 0,
+                          ranges);
+        const Vec<dim> xi = ps.x[i];
         // Pore fluid: filter the true density rho/n (a Shepard sum of the
         // partial density would smear the jump of n at the soil surface
         // into a pressure jump through the equation of state).
@@ -418,9 +446,6 @@ namespace seepfail::sph
         pair_f.resize(nbr.size());
         nbr_layer_end.resize(n);
         nbr_fluid_end.resize(n);
-        pair_groups.resize(omp_get_max_threads());
-        for (auto &g : pair_groups)
-          g.resize(cap);
       }
     [[maybe_unused]] const double w_const = K::alpha(inv_h_const);
     // V_j = m_j / rho_j once per particle, not once per pair: a division in
@@ -455,147 +480,126 @@ namespace seepfail::sph
               nbr_layer_end[i] = nbr_fluid_end[i] = 0;
             continue;
           }
-        std::uint32_t                 *list  = nbr.data() + i * cap;
-        std::uint32_t                  count = 0;
-        typename CellGrid<dim>::Ranges ranges;
-        grid.neighbour_ranges(grid.particle_cell(i), ranges);
-        const Vec<dim> xi  = ps.x[i];
-        const Vec<dim> vi  = ps.v[i];
-        const double   hi  = ps.h[i];
-        double         sum = 0;
-        // Superposed layers (P3 Fig. 2.5.1): soil and pore fluid each obey
-        // their own continuity; the list keeps the other layer's pairs for
-        // the interaction terms, ordered as the particle's own layer, the
-        // other layer, then walls and pressure layers (nbr_layer_end,
-        // nbr_fluid_end), so that the soil passes loop over the groups they
-        // need without testing each pair's layer.  The own layer goes
-        // straight into the list, the other two groups wait in the thread's
-        // buffers (pair_groups).
-        [[maybe_unused]] const std::uint8_t soil_i =
-          with_soil ? soil_phase[ps.phase[i]] : 0;
-        [[maybe_unused]] std::uint32_t  n_own = 0, n_other = 0, n_bound = 0;
-        [[maybe_unused]] std::uint32_t *other_j = nullptr, *bound_j = nullptr;
-        [[maybe_unused]] float         *other_w = nullptr, *other_f = nullptr,
-                               *bound_w = nullptr, *bound_f = nullptr;
+        std::uint32_t *list  = nbr.data() + i * cap;
+        std::uint32_t  count = 0;
+        const Vec<dim> xi    = ps.x[i];
+        const Vec<dim> vi    = ps.v[i];
+        double         sum   = 0;
         if constexpr (with_soil)
           {
-            auto &g = pair_groups[omp_get_thread_num()];
-            other_j = g.j[0].data();
-            other_w = g.w[0].data();
-            other_f = g.f[0].data();
-            bound_j = g.j[1].data();
-            bound_w = g.w[1].data();
-            bound_f = g.f[1].data();
+            // Superposed layers (P3 Fig. 2.5.1): soil and pore fluid each
+            // obey their own continuity; the list keeps the other layer's
+            // pairs for the interaction terms, ordered as the particle's own
+            // layer, the other layer, then walls and pressure layers
+            // (nbr_layer_end, nbr_fluid_end), so that the soil passes loop
+            // over the groups they need without testing each pair's layer.
+            // The grid sorts by (layer, cell) (sort_particles()), so each
+            // group is a scan of its own layer's cells.
+            const std::uint8_t soil_i = soil_phase[ps.phase[i]];
+            float             *Wl     = pair_w.data() + i * cap;
+            float             *Fl     = pair_f.data() + i * cap;
+            const auto         scan   = [&](auto group_constant) {
+              // 0: own layer, 1: other layer, 2: walls and pressure layers.
+              constexpr int group = decltype(group_constant)::value;
+              typename CellGrid<dim>::LayerRanges ranges;
+              grid.layer_ranges(grid.particle_cell(i),
+                                group == 0   ? soil_i
+                                          : group == 1 ? 1u - soil_i
+                                                       : 2u,
+                                ranges);
+              for (std::size_t k = 0; k < ranges.size(); k += 2)
+                for (std::uint32_t j = ranges[k]; j < ranges[k + 1]; ++j)
+                  {
+                    const Vec<dim> rij = xi - ps.x[j];
+                    const double   r2  = rij.squaredNorm();
+                    if (r2 >= 4.0 * h_const * h_const)
+                      continue;
+                    if constexpr (group == 0)
+                      if (j == i)
+                        continue;
+                    const bool store = count < cap;
+                    ++count;
+                    // Coincident pairs (the superposed layers start on one
+                    // lattice) keep W(0) for the Shepard sums, no gradient.
+                    const bool coincident = r2 < 1e-24 * h_const * h_const;
+                    double     w, F = 0;
+                    if (coincident)
+                      w = w_const * K::shape(std::sqrt(r2) * inv_h_const);
+                    else
+                      {
+                        const double r = std::sqrt(r2);
+                        double       dw;
+                        K::shape_and_derivative(r * inv_h_const, w, dw);
+                        w *= w_const;
+                        F = dw_const * dw / r;
+                      }
+                    if (store)
+                      {
+                        list[count - 1] = j;
+                        Wl[count - 1]   = float(w);
+                        Fl[count - 1]   = float(F);
+                      }
+                    if constexpr (group == 1)
+                      continue; // the other layer
+                    if (coincident)
+                      continue;
+                    // Walls are at rest.  So is a pressure layer for the
+                    // soil: it moves with its fluid's inflow speed, but the
+                    // soil sees it as a wall (soil_coupling.cc) and as the
+                    // ground continued beyond the face (the pore fraction).
+                    // With the layer's speed a soil particle next to a cut
+                    // face of a staged region saw a wall driven into it at
+                    // the seepage speed: its density rose 0.9 % in 0.5 s
+                    // (loose sheet pile, 140 mm), the pore water's porosity
+                    // fell and the region's pore pressure rose 2-7 mm of
+                    // head above the FEM's.
+                    bool at_rest = false;
+                    if constexpr (group == 2)
+                      at_rest = layer_class[j] == 2 ||
+                                (soil_i != 0 && layer_class[j] == 3);
+                    const Vec<dim> vij = at_rest ? vi : Vec<dim>(vi - ps.v[j]);
+                    sum += V[j] * F * vij.dot(rij);
+                  }
+            };
+            scan(std::integral_constant<int, 0>());
+            const std::uint32_t own_end = count;
+            scan(std::integral_constant<int, 1>());
+            nbr_layer_end[i] = own_end;
+            nbr_fluid_end[i] = count;
+            scan(std::integral_constant<int, 2>());
           }
-        // Files pair (j, W, F) by group (0: own layer, 1: other layer, 2:
-        // walls and pressure layers) and returns the group.
-        [[maybe_unused]] const auto file = [&](const std::uint32_t j,
-                                               const float         w,
-                                               const float         f,
-                                               const bool          store) {
-          const std::uint8_t cj    = layer_class[j];
-          const int          group = cj >= 2 ? 2 : cj == soil_i ? 0 : 1;
-          if (!store)
-            return group;
-          if (group == 0)
-            {
-              list[n_own]             = j;
-              pair_w[i * cap + n_own] = w;
-              pair_f[i * cap + n_own] = f;
-              ++n_own;
-            }
-          else if (group == 1)
-            {
-              other_j[n_other] = j;
-              other_w[n_other] = w;
-              other_f[n_other] = f;
-              ++n_other;
-            }
-          else
-            {
-              bound_j[n_bound] = j;
-              bound_w[n_bound] = w;
-              bound_f[n_bound] = f;
-              ++n_bound;
-            }
-          return group;
-        };
-        for (std::size_t k = 0; k < ranges.size(); k += 2)
-          for (std::uint32_t j = ranges[k]; j < ranges[k + 1]; ++j)
-            {
-              const Vec<dim> rij = xi - ps.x[j];
-              const double   r2  = rij.squaredNorm();
-              double         hij = h_const;
-              if constexpr (variable_h)
-                hij = 0.5 * (hi + ps.h[j]);
-              if (r2 >= list_factor * hij * hij || j == i)
-                continue;
-              const bool store = count < cap;
-              if constexpr (!with_soil)
-                if (store)
-                  list[count] = j;
-              ++count;
-              const bool inside = r2 < 4.0 * hij * hij;
-              if (!inside || r2 < 1e-24 * hij * hij)
+        else
+          {
+            typename CellGrid<dim>::LayerRanges ranges;
+            grid.layer_ranges(grid.particle_cell(i), 0, ranges);
+            const double hi = ps.h[i];
+            for (std::size_t k = 0; k < ranges.size(); k += 2)
+              for (std::uint32_t j = ranges[k]; j < ranges[k + 1]; ++j)
                 {
-                  // Coincident pairs (the superposed layers start on one
-                  // lattice) keep W(0) for the Shepard sums, no gradient.
-                  if constexpr (with_soil)
-                    file(j,
-                         inside ? float(w_const *
-                                        K::shape(std::sqrt(r2) * inv_h_const))
-                                : 0.0f,
-                         0.0f,
-                         store);
-                  continue;
+                  const Vec<dim> rij = xi - ps.x[j];
+                  const double   r2  = rij.squaredNorm();
+                  double         hij = h_const;
+                  if constexpr (variable_h)
+                    hij = 0.5 * (hi + ps.h[j]);
+                  if (r2 >= list_factor * hij * hij || j == i)
+                    continue;
+                  if (count < cap)
+                    list[count] = j;
+                  ++count;
+                  const bool inside = r2 < 4.0 * hij * hij;
+                  if (!inside || r2 < 1e-24 * hij * hij)
+                    continue;
+                  const double r = std::sqrt(r2);
+                  double       F;
+                  if constexpr (variable_h)
+                    F = K::derivative(r, hij) / r;
+                  else
+                    F = dw_const * K::shape_derivative(r * inv_h_const) / r;
+                  const bool     at_rest = ps.kind[j] == ParticleKind::wall;
+                  const Vec<dim> vij = at_rest ? vi : Vec<dim>(vi - ps.v[j]);
+                  sum += V[j] * F * vij.dot(rij);
                 }
-              const double r = std::sqrt(r2);
-              double       F;
-              if constexpr (with_soil)
-                {
-                  double w, dw;
-                  K::shape_and_derivative(r * inv_h_const, w, dw);
-                  F = dw_const * dw / r;
-                  if (file(j, float(w_const * w), float(F), store) == 1)
-                    continue; // the other layer
-                }
-              else if constexpr (variable_h)
-                F = K::derivative(r, hij) / r;
-              else
-                F = dw_const * K::shape_derivative(r * inv_h_const) / r;
-              // Walls are at rest.  So is a pressure layer for the soil: it
-              // moves with its fluid's inflow speed, but the soil sees it as
-              // a wall (soil_coupling.cc) and as the ground continued beyond
-              // the face (the pore fraction).  With the layer's speed a soil
-              // particle next to a cut face of a staged region saw a wall
-              // driven into it at the seepage speed: its density rose 0.9 %
-              // in 0.5 s (loose sheet pile, 140 mm), the pore water's
-              // porosity fell and the region's pore pressure rose 2-7 mm of
-              // head above the FEM's.
-              bool at_rest;
-              if constexpr (with_soil)
-                at_rest =
-                  layer_class[j] == 2 || (soil_i != 0 && layer_class[j] == 3);
-              else
-                at_rest = ps.kind[j] == ParticleKind::wall;
-              const Vec<dim> vij = at_rest ? vi : Vec<dim>(vi - ps.v[j]);
-              sum += V[j] * F * vij.dot(rij);
-            }
-        if constexpr (with_soil)
-          if (count <= cap)
-            {
-              float              *W = pair_w.data() + i * cap;
-              float              *F = pair_f.data() + i * cap;
-              const std::uint32_t b = n_own + n_other;
-              std::copy_n(other_j, n_other, list + n_own);
-              std::copy_n(other_w, n_other, W + n_own);
-              std::copy_n(other_f, n_other, F + n_own);
-              std::copy_n(bound_j, n_bound, list + b);
-              std::copy_n(bound_w, n_bound, W + b);
-              std::copy_n(bound_f, n_bound, F + b);
-              nbr_layer_end[i] = n_own;
-              nbr_fluid_end[i] = b;
-            }
+          }
         ps.drho[i]   = ps.rho[i] * sum;
         nbr_count[i] = count;
         overflow     = std::max(overflow, count);
@@ -646,8 +650,11 @@ namespace seepfail::sph
         const Vec<dim> *n_in    = is_wall ? nullptr : inflow_normal_of(i);
         if (!is_wall && n_in == nullptr)
           continue; // closed pressure layer: fixed, pressure prescribed
-        typename CellGrid<dim>::Ranges ranges;
-        grid.neighbour_ranges(grid.particle_cell(i), ranges);
+        // Only the pore fluid's layer in a soil run (the soil sees walls
+        // through its stress): the same pairs in the same order as a scan
+        // of all layers that skips the soil.
+        typename CellGrid<dim>::LayerRanges ranges;
+        grid.layer_ranges(grid.particle_cell(i), 0, ranges);
         // Dry walls (no fluid in the neighbour cells) keep the background.
         bool wet = false;
         for (std::size_t k = 0; k < ranges.size(); k += 2)
@@ -1190,14 +1197,8 @@ namespace seepfail::sph
     add(nbr_count);
     add(nbr_layer_end);
     add(nbr_fluid_end);
-    for (const auto &g : pair_groups)
-      for (int k = 0; k < 2; ++k)
-        {
-          add(g.j[k]);
-          add(g.w[k]);
-          add(g.f[k]);
-        }
     add(layer_class);
+    add(sort_layer);
     add(pair_w);
     add(pair_f);
     add(volume);

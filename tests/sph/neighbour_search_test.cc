@@ -66,6 +66,102 @@ TEST(CellGrid, FindsTheSamePairsAsBruteForce3D)
   check_random_cloud<3>(3000, 0.12, 4, 2);
 }
 
+// A soil run's grid sorts by (layer, cell) (Solver::sort_particles()): the
+// neighbourhood over all layers still holds exactly the brute-force pairs,
+// each layer's ranges hold only that layer's particles and all of its
+// pairs, and the sort stays stable within a (layer, cell).
+template <int dim>
+void
+check_layered_cloud(const std::size_t  n,
+                    const double       radius,
+                    const unsigned     seed,
+                    const unsigned int cells_per_support)
+{
+  ParticleSet<dim>                       ps;
+  std::mt19937                           rng(seed);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  std::vector<std::uint8_t>              layer;
+  for (std::size_t i = 0; i < n; ++i)
+    {
+      Vec<dim> x;
+      for (int d = 0; d < dim; ++d)
+        x[d] = u(rng);
+      ps.add(x, ParticleKind::fluid, 0, 1.0, 1.0, 0.5 * radius);
+      layer.push_back(std::uint8_t(rng() % 3));
+    }
+  // The layer travels with the particle: kept in its phase here.
+  for (std::size_t i = 0; i < n; ++i)
+    ps.phase[i] = layer[i];
+  CellGrid<dim> grid;
+  grid.setup(Vec<dim>::Zero(), Vec<dim>::Ones(), radius, cells_per_support);
+  grid.set_layers(3);
+  EXPECT_EQ(grid.n_layers(), 3u);
+  grid.sort(ps, layer.data());
+  // Sorted: layer-major, then by cell, the previous order (id) kept.
+  for (std::size_t i = 1; i < n; ++i)
+    {
+      const auto l0 = ps.phase[i - 1], l1 = ps.phase[i];
+      ASSERT_LE(l0, l1) << "position " << i;
+      if (l0 == l1)
+        {
+          ASSERT_LE(grid.particle_cell(i - 1), grid.particle_cell(i)) << i;
+          if (grid.particle_cell(i - 1) == grid.particle_cell(i))
+            {
+              ASSERT_LT(ps.id[i - 1], ps.id[i]) << i;
+            }
+        }
+      ASSERT_EQ(grid.particle_cell(i), grid.cell_of(ps.x[i]));
+    }
+  const auto  brute = brute_force_neighbours(ps, radius);
+  const auto  fast  = grid_neighbours(ps, grid, radius);
+  std::size_t pairs = 0;
+  for (std::size_t i = 0; i < n; ++i)
+    {
+      ASSERT_EQ(brute[i], fast[i]) << "particle " << i;
+      pairs += brute[i].size();
+      for (unsigned int l = 0; l < 3; ++l)
+        {
+          typename CellGrid<dim>::LayerRanges ranges;
+          grid.layer_ranges(grid.particle_cell(i), l, ranges);
+          std::vector<std::uint32_t> found;
+          for (std::size_t k = 0; k < ranges.size(); k += 2)
+            for (std::uint32_t j = ranges[k]; j < ranges[k + 1]; ++j)
+              {
+                ASSERT_EQ(ps.phase[j], l) << "particle " << j;
+                if (j != i && (ps.x[i] - ps.x[j]).norm() < radius)
+                  found.push_back(j);
+              }
+          std::sort(found.begin(), found.end());
+          std::vector<std::uint32_t> expected;
+          for (const auto j : brute[i])
+            if (ps.phase[j] == l)
+              expected.push_back(j);
+          ASSERT_EQ(found, expected) << "particle " << i << ", layer " << l;
+        }
+    }
+  EXPECT_GT(pairs, n);
+}
+
+TEST(CellGrid, LayeredSortFindsEachLayersPairs)
+{
+  check_layered_cloud<2>(3000, 0.04, 5, 1);
+  check_layered_cloud<2>(3000, 0.04, 6, 2);
+  check_layered_cloud<3>(3000, 0.12, 7, 1);
+}
+
+TEST(CellGrid, LayersOutsideTheGridAreRefused)
+{
+  ParticleSet<2> ps;
+  ps.add(Vec<2>(0.5, 0.5), ParticleKind::fluid, 0, 1.0, 1.0, 0.01);
+  CellGrid<2> grid;
+  grid.setup(Vec<2>::Zero(), Vec<2>::Ones(), 0.04, 1);
+  EXPECT_THROW(grid.set_layers(0), std::invalid_argument);
+  EXPECT_THROW(grid.set_layers(4), std::invalid_argument);
+  grid.set_layers(2);
+  const std::uint8_t layer = 2;
+  EXPECT_THROW(grid.sort(ps, &layer), std::invalid_argument);
+}
+
 TEST(CellGrid, FindsTheSamePairsOnTheDamBreakLattice)
 {
   using namespace seepfail::sph::testing;

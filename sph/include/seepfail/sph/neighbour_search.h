@@ -8,8 +8,10 @@
 
 #include <seepfail/sph/particles.h>
 
+#include <algorithm>
 #include <array>
 #include <cstdint>
+#include <tuple>
 #include <vector>
 
 namespace seepfail::sph
@@ -23,6 +25,12 @@ namespace seepfail::sph
    * single contiguous index range: a neighbourhood is 3 ranges in 2D and 9 in
    * 3D.  All buffers are sized once; sort() allocates nothing after the
    * first call with a given particle count.
+   *
+   * With set_layers(L > 1) the sort key is (layer, cell): each layer (the
+   * soil run's soil, pore fluid and boundaries, P3 Fig. 2.5.1) is a grid of
+   * its own, contiguous in memory, and layer_ranges() gives one layer's
+   * rows, so that a pair loop visits the layers one after another without
+   * testing each candidate's layer.
    */
   template <int dim>
   class CellGrid
@@ -44,9 +52,30 @@ namespace seepfail::sph
           double          support,
           unsigned int    cells_per_support = 1);
 
-    /** @brief Index ranges of one neighbourhood: pairs [first, last) of the
-     *         rows of cells, unused pairs empty. */
-    using Ranges = std::array<std::uint32_t, 2 * (dim == 2 ? 5 : 25)>;
+    /** @brief Most layers of set_layers(). */
+    static constexpr unsigned int max_layers = 3;
+
+    /** @brief Index ranges of one layer's neighbourhood: pairs [first, last)
+     *         of the rows of cells, unused pairs empty. */
+    using LayerRanges = std::array<std::uint32_t, 2 * (dim == 2 ? 5 : 25)>;
+
+    /** @brief Index ranges of one neighbourhood over all layers. */
+    using Ranges =
+      std::array<std::uint32_t, 2 * (dim == 2 ? 5 : 25) * max_layers>;
+
+    /**
+     * @brief Sort by (layer, cell) with @p n_layers layers (1 to max_layers;
+     *        1, the default, is the plain cell order).  Call after setup().
+     */
+    void
+    set_layers(unsigned int n_layers);
+
+    /** @brief Number of layers (set_layers()). */
+    unsigned int
+    n_layers() const
+    {
+      return layers;
+    }
 
     /** @brief Cell index of position @p x (clamped into the grid). */
     std::uint32_t
@@ -68,24 +97,28 @@ namespace seepfail::sph
 
     /**
      * @brief Reorder all arrays of @p particles by cell (stable counting
-     *        sort) and rebuild the cell ranges.
+     *        sort) and rebuild the cell ranges.  With several layers
+     *        @p layer gives each particle's layer (below n_layers()); it is
+     *        ignored with one.
      */
     void
-    sort(ParticleSet<dim> &particles);
+    sort(ParticleSet<dim> &particles, const std::uint8_t *layer = nullptr);
 
     /**
-     * @brief The contiguous index ranges [first, last) of the 3^(dim-1)
-     *        rows of cells around cell @p c (valid after sort()).
+     * @brief The contiguous index ranges [first, last) of the rows of
+     *        cells of layer @p l around cell @p c (valid after sort()).
      */
+    template <typename Array>
     void
-    neighbour_ranges(const std::uint32_t c, Ranges &r) const
+    layer_ranges(const std::uint32_t c, const unsigned int l, Array &r) const
     {
-      const long w = long(R);
-      int        k = 0;
+      const long w      = long(R);
+      const long offset = long(l) * long(cells_per_layer);
+      int        k      = 0;
       if constexpr (dim == 2)
         for (long dy = -w; dy <= w; ++dy)
           {
-            const long row = long(c) + dy * long(n[0]);
+            const long row = offset + long(c) + dy * long(n[0]);
             r[k++]         = start[row - w];
             r[k++]         = start[row + w + 1];
           }
@@ -93,13 +126,33 @@ namespace seepfail::sph
         for (long dz = -w; dz <= w; ++dz)
           for (long dy = -w; dy <= w; ++dy)
             {
-              const long row =
-                long(c) + dy * long(n[0]) + dz * long(n[0]) * long(n[1]);
+              const long row = offset + long(c) + dy * long(n[0]) +
+                               dz * long(n[0]) * long(n[1]);
               r[k++] = start[row - w];
               r[k++] = start[row + w + 1];
             }
       for (; k < int(r.size()); ++k)
         r[k] = 0;
+    }
+
+    /**
+     * @brief The contiguous index ranges [first, last) of the 3^(dim-1)
+     *        rows of cells around cell @p c in every layer (valid after
+     *        sort()).
+     */
+    void
+    neighbour_ranges(const std::uint32_t c, Ranges &r) const
+    {
+      constexpr std::size_t per_layer = std::tuple_size_v<LayerRanges>;
+      LayerRanges           one;
+      for (unsigned int l = 0; l < max_layers; ++l)
+        {
+          if (l < layers)
+            layer_ranges(c, l, one);
+          else
+            one.fill(0);
+          std::copy(one.begin(), one.end(), r.begin() + l * per_layer);
+        }
     }
 
     /** @brief Cell of particle @p i as of the last sort(). */
@@ -116,11 +169,11 @@ namespace seepfail::sph
       return 1.0 / inv_cell;
     }
 
-    /** @brief Number of cells. */
+    /** @brief Number of cells (of one layer). */
     std::size_t
     n_cells() const
     {
-      return start.size() - 1;
+      return cells_per_layer;
     }
 
     /** @brief Bytes held by the grid per particle (for the benchmark). */
@@ -131,12 +184,16 @@ namespace seepfail::sph
     Vec<dim>                       origin   = Vec<dim>::Zero();
     double                         inv_cell = 1.0;
     unsigned int                   R        = 1; ///< cells per kernel support
+    unsigned int                   layers   = 1; ///< set_layers()
+    std::size_t                    cells_per_layer = 0;
     std::array<std::uint32_t, dim> n{};
-    std::vector<std::uint32_t>     start; ///< first particle of each cell (+1)
-    std::vector<std::uint32_t>     cell;  ///< cell of each particle
-    std::vector<std::uint32_t>     order; ///< new position -> old index
-    std::vector<std::uint32_t>     scratch_cell;
-    std::vector<std::uint32_t>     count; ///< per-cell counter of the sort
+    /// First particle of each (layer, cell), layer-major (+1 at the end).
+    std::vector<std::uint32_t> start;
+    std::vector<std::uint32_t> cell;  ///< cell of each particle (no layer)
+    std::vector<std::uint32_t> order; ///< new position -> old index
+    std::vector<std::uint32_t> scratch_cell;
+    std::vector<std::uint32_t> scratch_key; ///< (layer, cell) of the sort
+    std::vector<std::uint32_t> count;       ///< per-cell counter of the sort
     // Swap buffers of the permutation, one per element type.
     std::vector<Vec<dim>>      scratch_vec;
     std::vector<double>        scratch_double;

@@ -574,25 +574,9 @@ namespace seepfail::sph
      *  nbr_layer_end), the other layer in [nbr_layer_end, nbr_fluid_end)
      *  and walls and pressure layers in [nbr_fluid_end, nbr_count). */
     std::vector<std::uint32_t> nbr_layer_end, nbr_fluid_end;
-    /** A thread's buffers for the pairs of one particle with the other
-     *  layer ([0]) and with walls and pressure layers ([1]) while
-     *  continuity_pass() lists its own layer's. */
-    struct PairGroups
-    {
-      std::array<std::vector<std::uint32_t>, 2> j;
-      std::array<std::vector<float>, 2>         w, f;
-      void
-      resize(const std::uint32_t cap)
-      {
-        for (int g = 0; g < 2; ++g)
-          {
-            j[g].resize(cap);
-            w[g].resize(cap);
-            f[g].resize(cap);
-          }
-      }
-    };
-    std::vector<PairGroups> pair_groups; ///< one per thread
+    /** Per particle before the sort of a soil run: its grid layer (0 a
+     *  pore fluid, 1 a soil, 2 a wall or pressure layer). */
+    std::vector<std::uint8_t> sort_layer;
     /** Per particle, for the grouping of a soil run's pair list: 0 a
      *  moving particle of a pore fluid, 1 of a soil, 2 a wall, 3 a
      *  pressure layer (set by continuity_pass()). */
