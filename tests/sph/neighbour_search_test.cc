@@ -15,6 +15,30 @@ using namespace seepfail::sph;
 
 namespace
 {
+  /** Checks that @p grid (sorted) finds the brute-force pairs of every
+   *  particle within @p radius, and that there are pairs to find; returns
+   *  the brute-force pairs. */
+  template <int dim>
+  std::vector<std::vector<std::uint32_t>>
+  expect_brute_force_pairs(const ParticleSet<dim> &ps,
+                           const CellGrid<dim>    &grid,
+                           const double            radius)
+  {
+    const auto  brute = brute_force_neighbours(ps, radius);
+    const auto  fast  = grid_neighbours(ps, grid, radius);
+    std::size_t pairs = 0, wrong = 0;
+    for (std::size_t i = 0; i < ps.size(); ++i)
+      {
+        if (brute[i] != fast[i] && wrong++ < 5)
+          ADD_FAILURE() << "particle " << i << ": " << fast[i].size()
+                        << " pairs found, " << brute[i].size() << " exist";
+        pairs += brute[i].size();
+      }
+    EXPECT_EQ(wrong, 0u);
+    EXPECT_GT(pairs, ps.size()); // the test has neighbours to find
+    return brute;
+  }
+
   template <int dim>
   void
   check_random_cloud(std::size_t  n,
@@ -42,15 +66,7 @@ namespace
     for (const auto id : ps.id)
       seen[id] = true;
     EXPECT_EQ(std::count(seen.begin(), seen.end(), true), long(n));
-    const auto  brute = brute_force_neighbours(ps, radius);
-    const auto  fast  = grid_neighbours(ps, grid, radius);
-    std::size_t pairs = 0;
-    for (std::size_t i = 0; i < n; ++i)
-      {
-        ASSERT_EQ(brute[i], fast[i]) << "particle " << i;
-        pairs += brute[i].size();
-      }
-    EXPECT_GT(pairs, n); // the test has neighbours to find
+    expect_brute_force_pairs(ps, grid, radius);
   }
 } // namespace
 
@@ -112,13 +128,9 @@ check_layered_cloud(const std::size_t  n,
         }
       ASSERT_EQ(grid.particle_cell(i), grid.cell_of(ps.x[i]));
     }
-  const auto  brute = brute_force_neighbours(ps, radius);
-  const auto  fast  = grid_neighbours(ps, grid, radius);
-  std::size_t pairs = 0;
+  const auto brute = expect_brute_force_pairs(ps, grid, radius);
   for (std::size_t i = 0; i < n; ++i)
     {
-      ASSERT_EQ(brute[i], fast[i]) << "particle " << i;
-      pairs += brute[i].size();
       for (unsigned int l = 0; l < 3; ++l)
         {
           typename CellGrid<dim>::LayerRanges ranges;
@@ -139,7 +151,6 @@ check_layered_cloud(const std::size_t  n,
           ASSERT_EQ(found, expected) << "particle " << i << ", layer " << l;
         }
     }
-  EXPECT_GT(pairs, n);
 }
 
 TEST(CellGrid, LayeredSortFindsEachLayersPairs)
@@ -172,10 +183,7 @@ TEST(CellGrid, FindsTheSamePairsOnTheDamBreakLattice)
   const double radius = 2 * c.h_factor * c.dp;
   grid.setup(lo, hi, radius, 2);
   grid.sort(ps);
-  const auto brute = brute_force_neighbours(ps, radius);
-  const auto fast  = grid_neighbours(ps, grid, radius);
-  for (std::size_t i = 0; i < ps.size(); ++i)
-    ASSERT_EQ(brute[i], fast[i]) << "particle " << i;
+  expect_brute_force_pairs(ps, grid, radius);
 }
 
 // The sort is a stable counting sort: cells ascending, the previous order
