@@ -82,7 +82,12 @@ namespace seepfail::sph
     order.resize(n_particles);
     const Vec<dim> *x = particles.x.data();
     // The key (layer, cell), layer-major; cell[] keeps the cell alone.
-    const bool           layered = layers > 1 && layer != nullptr;
+    if (layers > 1 && layer == nullptr)
+      throw std::invalid_argument("neighbour grid of " +
+                                  std::to_string(layers) +
+                                  " layers sorted without the particles' "
+                                  "layers");
+    const bool           layered = layers > 1;
     const std::uint32_t *key     = scratch_cell.data();
     if (layered)
       {
@@ -106,9 +111,9 @@ namespace seepfail::sph
           }
       }
     if (bad_layer != 0)
-      throw std::invalid_argument("neighbour grid: a particle is in layer " +
-                                  std::to_string(bad_layer) + " of " +
-                                  std::to_string(layers));
+      throw std::invalid_argument(
+        "neighbour grid: a particle is in layer " + std::to_string(bad_layer) +
+        "; the grid has layers 0 to " + std::to_string(layers - 1));
 
     // Stable counting sort: serial, O(N + cells), deterministic.
     std::fill(count.begin(), count.end(), 0u);

@@ -171,6 +171,7 @@ TEST(CellGrid, LayersOutsideTheGridAreRefused)
   grid.set_layers(2);
   const std::uint8_t layer = 2;
   EXPECT_THROW(grid.sort(ps, &layer), std::invalid_argument);
+  EXPECT_THROW(grid.sort(ps), std::invalid_argument); // layers required
 }
 
 TEST(CellGrid, FindsTheSamePairsOnTheDamBreakLattice)

@@ -98,8 +98,8 @@ namespace seepfail::sph
     /**
      * @brief Reorder all arrays of @p particles by cell (stable counting
      *        sort) and rebuild the cell ranges.  With several layers
-     *        @p layer gives each particle's layer (below n_layers()); it is
-     *        ignored with one.
+     *        @p layer gives each particle's layer (below n_layers()) and is
+     *        required; it is ignored with one.
      */
     void
     sort(ParticleSet<dim> &particles, const std::uint8_t *layer = nullptr);
