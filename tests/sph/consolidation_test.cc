@@ -411,7 +411,32 @@ TEST(Consolidation, DISABLED_SeedsDoublyDrainedColumnWithinTwoPercentOfLoad)
 // (gamma' z) - 1| of 0.90, 0.39, 0.33 % to 1.35, 0.99, 0.86 % at 0.5, 1,
 // 1.5 s (its pore pressure 1.57 -> 1.93 % off at 0.5 s), and the singly
 // drained column at dp = 2 mm from 0.94 to 1.25 % at T_v = 0.5, so it was
-// left out.  Cause of the dilation not found, hence disabled.
+// left out.
+// Traced on 25 December (fourth session; this column, one thread, dp = 5
+// mm): it is the two-row dry surcharge, not the column.  Between the
+// density normalisations (every 20 steps) the soil's continuity density
+// follows the kernel sum over its moving neighbours to 1e-10 a step
+// (interior particles); the normalisations add a wandering -27e-6 to
+// +14e-6 over 0.2-1.6 s, and without them the pore pressure falls faster
+// still.  The start-up sends the surcharge and the column's top up at
+// 0.35-0.5 mm/s within 7 ms; by 0.07 s the surcharge's bottom row is at the
+// tension cut-off (zero stress) and its top row carries the load as an
+// arch (sigma_xy 700-800 Pa, sigma_yy -1 160 Pa) and rises at 70-77
+// micrometres per second (100 micrometres by 2 s; with the pore pressure's
+// force on the dry surcharge switched off as well).  The column's top rows
+// lose about 475 Pa of load, the column swells (n + 2.8e-5 at 1.96 s,
+// evenly over rows and columns) and its pore pressure falls, most at the
+// floor, where the water has farthest to come.  With a surcharge of four
+// rows (20 mm, G_s = 10, the same q) the surcharge stays within 11
+// micrometres and the max |u| here is 13, 4.4, 5.8 % of u0 at T_v = 0.1,
+// 0.2, 0.3 (two rows: 5.3, 6.2, 38.7 %; the 13 % is a start-up excess,
+// and by T_v = 0.3 the column is 3-6 % of u0 below, still falling at
+// about 160 Pa/s at the floor, against 650 Pa/s with two rows).  The doubly
+// drained column at dp = 2 mm (the disabled test above, T_v = 0.1 / 0.5) with
+// surcharges of 10, 15, 20 and 30 mm (5 to 15 rows, the same q): 2.39
+// / 1.71, 2.11 / 0.46, 1.65 / 1.96, 1.17 / 2.31 % of u0, not monotonic, so the
+// 2 % there lies within the scatter that the surcharge's representation makes;
+// the shipped set-up is kept, and this test stays disabled.
 TEST(Consolidation, DISABLED_ColumnAtRestKeepsItsPorePressureAtLowPermeability)
 {
   const auto r = run_consolidation({0.1, 0.2, 0.3, 0.4, 0.5},
