@@ -289,13 +289,34 @@ namespace seepfail::fem
               << poisson.assembly_seconds / n_poisson << ", AMG setup "
               << poisson.amg_setup_seconds() / n_poisson << ", Krylov "
               << poisson.krylov_seconds() / n_poisson << " per solve\n";
+        // What a solve on the finest mesh from the start spends in setup()
+        // before its clock starts (the plain Newton solve's set-up).
+        double t_fresh_setup = 0;
+        if (nonlinear.refinement_seconds > 0)
+          {
+            FemBenchmarkOptions plain = o;
+            plain.nested              = false;
+            RichardsProblem<2> fresh(tank(level, true, plain), comm);
+            const auto         t_fs = clock::now();
+            fresh.setup();
+            t_fresh_setup =
+              std::chrono::duration<double>(clock::now() - t_fs).count();
+          }
         if (root && nonlinear.refinement_seconds > 0)
-          out << "       nested: " << nonlinear.refinement_seconds
-              << " s of it refining the meshes and setting up their systems "
-                 "(which the Poisson solve and the plain Newton solve do "
-                 "before their clocks start); without it the ratio is "
-              << (t_nl - nonlinear.refinement_seconds) / t_lin << "\n"
-              << std::flush;
+          out
+            << "       nested: " << nonlinear.refinement_seconds
+            << " s of it refining the meshes and setting up their systems "
+               "(which the Poisson solve and the plain Newton solve do "
+               "before their clocks start); without it the ratio is "
+            << (t_nl - nonlinear.refinement_seconds) / t_lin << "\n"
+            << "       nested, on the footing of the other two (the set-up of "
+               "the finest mesh outside the clock: a solve there from the "
+               "start spends "
+            << t_fresh_setup
+            << " s in setup(); the coarser meshes' set-up and the refinement "
+               "stay in): ratio "
+            << (t_nl - t_fresh_setup) / t_lin << "\n"
+            << std::flush;
       }
   }
 } // namespace seepfail::fem
