@@ -791,6 +791,17 @@ namespace seepfail::sph
           water_rho0 = ph.rho0;
           break;
         }
+    // Every pore fluid water of that density dragging fully (no gas phase,
+    // the shipped soil cases without bubbles): a soil particle's loops then
+    // skip the per-pair look-up of the neighbour's phase, whose outcome is
+    // known (the drag factor's mean is exactly 1, rho_w the water's); the
+    // same sums in the same order, so the same bits.
+    bool plain_water = true;
+    for (std::size_t k = 0; k < phase_table.size(); ++k)
+      if (!soil_phase[k] && (phase_table[k].model != PhaseModel::tait_water ||
+                             phase_table[k].soil_drag_factor != 1.0 ||
+                             phase_table[k].rho0 != water_rho0))
+        plain_water = false;
     kick_scratch.resize(n);
     const bool reuse = !closing && drag_terms_valid && drag_terms.size() == n;
     drag_terms_valid = false;
@@ -839,16 +850,24 @@ namespace seepfail::sph
                 // The velocity sum of the closing kick's loop, term for
                 // term.
                 Vec<dim> v_sum = Vec<dim>::Zero();
-                for (std::uint32_t q = layer_end; q < fluid_end; ++q)
-                  {
-                    if (W[q] == 0.0f)
-                      continue;
-                    const std::uint32_t j = list[q];
-                    if (soil_i &&
-                        !(phase_table[ps.phase[j]].soil_drag_factor > 0))
-                      continue;
-                    v_sum += (volume[j] * double(W[q])) * ps.v[j];
-                  }
+                if (soil_i && !plain_water)
+                  for (std::uint32_t q = layer_end; q < fluid_end; ++q)
+                    {
+                      if (W[q] == 0.0f)
+                        continue;
+                      const std::uint32_t j = list[q];
+                      if (!(phase_table[ps.phase[j]].soil_drag_factor > 0))
+                        continue;
+                      v_sum += (volume[j] * double(W[q])) * ps.v[j];
+                    }
+                else
+                  for (std::uint32_t q = layer_end; q < fluid_end; ++q)
+                    {
+                      if (W[q] == 0.0f)
+                        continue;
+                      const std::uint32_t j = list[q];
+                      v_sum += (volume[j] * double(W[q])) * ps.v[j];
+                    }
                 relax(d, Vec<dim>(v_sum / d.s_other));
               }
             kick_scratch[i] = v_new;
@@ -872,7 +891,9 @@ namespace seepfail::sph
             const std::uint32_t j  = list[q];
             const double        w  = W[q];
             const double        vw = volume[j] * w;
-            if (soil_i)
+            if (soil_i && plain_water)
+              f_sum += vw; // the factor 1 (the same bits as vw * 1.0)
+            else if (soil_i)
               {
                 const auto &ph_j = phase_table[ps.phase[j]];
                 if (!(ph_j.soil_drag_factor > 0))
@@ -885,7 +906,8 @@ namespace seepfail::sph
             rho_other += ps.m[j] * w;
             v_sum += vw * ps.v[j];
             a_sum += vw * ps.a[j];
-            k_sum += vw * ps.permeability[j];
+            if (!soil_i) // a soil particle's k is its own
+              k_sum += vw * ps.permeability[j];
           }
         if (s_other > 0 && rho_other > 0)
           {
