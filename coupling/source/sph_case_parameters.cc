@@ -105,6 +105,20 @@ namespace seepfail::coupling
       return {trim(text.substr(0, colon)), trim(text.substr(colon + 1))};
     }
 
+    /** A fill's phase: water, air or soil (the soil layer is added only
+     *  where a fill names it, so the solver's own check would not list
+     *  it among the allowed names). */
+    void
+    check_fill_phase(const std::string &entry,
+                     const std::string &item,
+                     const std::string &phase)
+    {
+      if (phase != "water" && phase != "air" && phase != "soil")
+        bad(entry,
+            item,
+            "unknown phase '" + phase + "'; allowed: water, air, soil");
+    }
+
     void
     declare_phase(dealii::ParameterHandler &prm,
                   const std::string        &model,
@@ -619,6 +633,7 @@ namespace seepfail::coupling
     for (const auto &item : split(prm.get("Fill boxes"), '|'))
       {
         const auto [phase, rest] = tagged("Fill boxes", item);
+        check_fill_phase("Fill boxes", item, phase);
         sph::FillRegion f;
         f.phase           = phase;
         const auto fields = split(rest, ';');
@@ -640,6 +655,7 @@ namespace seepfail::coupling
     for (const auto &item : split(prm.get("Fill polygons"), '|'))
       {
         const auto [phase, rest] = tagged("Fill polygons", item);
+        check_fill_phase("Fill polygons", item, phase);
         sph::FillRegion f;
         f.phase = phase;
         f.shape = sph::FillRegion::Shape::polygon;
@@ -650,7 +666,8 @@ namespace seepfail::coupling
     for (const auto &item : split(prm.get("Fill spheres"), '|'))
       {
         const auto [phase, rest] = tagged("Fill spheres", item);
-        const auto c             = split(rest, ';');
+        check_fill_phase("Fill spheres", item, phase);
+        const auto c = split(rest, ';');
         if (c.size() != 2)
           bad("Fill spheres", item, "a sphere is 'phase: centre ; radius'");
         sph::FillRegion f;

@@ -171,6 +171,32 @@ TEST(CaseFile, SphFillBoxOutsideTheDomainIsNamed)
   EXPECT_NE(m.find("'Fill boxes'"), std::string::npos) << m;
 }
 
+// A fill's phase must be one the case file can make: water, air or soil.
+// The soil layer exists only where a fill names it, so the solver's own
+// check listed only water and air; the case file's lists all three.
+TEST(CaseFile, SphFillWithAnUnknownPhaseListsTheAllowedOnes)
+{
+  const std::string head = "set Analysis = sph\n"
+                           "subsection SPH\n"
+                           "  set Domain = 0,0 ; 0.3,0.2\n"
+                           "  set Tank = 0,0 ; 0.3,0.2\n";
+  for (const std::string entry : {"Fill boxes = sand: 0,0 ; 0.1,0.1",
+                                  "Fill polygons = sand: 0,0 ; 0.1,0 ; 0,0.1",
+                                  "Fill spheres = sand: 0.1,0.1 ; 0.02"})
+    {
+      const auto file =
+        write_case("sph_bad_phase.prm", head + "  set " + entry + "\nend\n");
+      const std::string m = error_of(file);
+      EXPECT_NE(m.find("sph_bad_phase.prm"), std::string::npos) << m;
+      EXPECT_NE(m.find("'" + entry.substr(0, entry.find(" =")) + "'"),
+                std::string::npos)
+        << m;
+      EXPECT_NE(m.find("unknown phase 'sand'; allowed: water, air, soil"),
+                std::string::npos)
+        << m;
+    }
+}
+
 // A fill box's optional third field 'level': its top is a free-water level
 // between lattice rows (sph::FillRegion::level_top); anything else there is
 // named with what is allowed.
