@@ -920,34 +920,44 @@ namespace seepfail::sph
 
   template <int dim>
   void
-  Solver<dim>::compute_time_step()
+  Solver<dim>::compute_time_step(const char *check_stage)
   {
-    // P3 eq. 2.6.2: acoustic, force and viscous limits.
+    // P3 eq. 2.6.2: acoustic, force and viscous limits.  With @p
+    // check_stage the same pass checks the state as check_state() does
+    // (one read of the particle arrays instead of two after the forces).
     const std::size_t n      = ps.size();
     double            dt_min = prm.max_time_step;
+    std::size_t       bad    = n;
+    const Vec<dim>    lo = prm.domain_lower - Vec<dim>::Constant(0.5 * prm.dp);
+    const Vec<dim>    hi = prm.domain_upper + Vec<dim>::Constant(0.5 * prm.dp);
+    const bool        check = check_stage != nullptr;
 #pragma omp parallel for schedule(static) \
   reduction(min                           \
-            : dt_min) if (n > parallel_threshold)
+            : dt_min, bad) if (n > parallel_threshold)
     for (std::size_t i = 0; i < n; ++i)
       {
         if (ps.kind[i] != ParticleKind::fluid)
           continue;
+        if (check && !state_ok(i, lo, hi))
+          bad = std::min(bad, i);
         const auto  &ph  = phase_table[ps.phase[i]];
-        const double hi  = ps.h[i];
+        const double hi_ = ps.h[i];
         const double c0  = has_soil && soil_phase[ps.phase[i]]
                              ? soil_wave_speed[i]
                              : sound_speed[ps.phase[i]];
         const double c   = c0 + ps.v[i].norm();
-        double       lim = prm.cfl * hi / c;
+        double       lim = prm.cfl * hi_ / c;
         const double an  = ps.a[i].norm();
         if (an > 0)
-          lim = std::min(lim, prm.force_coefficient * std::sqrt(hi / an));
+          lim = std::min(lim, prm.force_coefficient * std::sqrt(hi_ / an));
         if (prm.laminar_viscosity && ph.viscosity > 0)
           lim = std::min(lim,
-                         prm.viscous_coefficient * hi * hi * ps.rho[i] /
+                         prm.viscous_coefficient * hi_ * hi_ * ps.rho[i] /
                            ph.viscosity);
         dt_min = std::min(dt_min, lim);
       }
+    if (bad < n)
+      report_bad_state(bad, check_stage);
     dt = dt_min;
   }
 
@@ -973,12 +983,39 @@ namespace seepfail::sph
   }
 
   template <int dim>
+  bool
+  Solver<dim>::state_ok(const std::size_t i,
+                        const Vec<dim>   &lo,
+                        const Vec<dim>   &hi) const
+  {
+    const bool finite = ps.x[i].allFinite() && ps.v[i].allFinite() &&
+                        std::isfinite(ps.rho[i]) && ps.rho[i] > 0 &&
+                        ps.a[i].allFinite();
+    const bool inside = (ps.x[i].array() >= lo.array()).all() &&
+                        (ps.x[i].array() <= hi.array()).all();
+    return finite && inside && ps.h[i] <= h_max;
+  }
+
+  template <int dim>
+  void
+  Solver<dim>::report_bad_state(const std::size_t bad, const char *stage) const
+  {
+    const bool finite = ps.x[bad].allFinite() && ps.v[bad].allFinite() &&
+                        std::isfinite(ps.rho[bad]) && ps.rho[bad] > 0 &&
+                        ps.a[bad].allFinite();
+    const int   why    = !finite ? 0 : (ps.h[bad] > h_max ? 2 : 1);
+    const char *what[] = {"non-finite or non-positive state",
+                          "particle left the domain",
+                          "smoothing length grew beyond the grid cells"};
+    fail(std::string(what[why]) + " after " + stage, bad);
+  }
+
+  template <int dim>
   void
   Solver<dim>::check_state(const char *stage) const
   {
     const std::size_t n   = ps.size();
     std::size_t       bad = n;
-    int               why = 0;
     // Half a spacing of tolerance: a particle that touches the wall surface
     // has not left; one that crossed the wall layers has.
     const Vec<dim> lo = prm.domain_lower - Vec<dim>::Constant(0.5 * prm.dp);
@@ -987,28 +1024,10 @@ namespace seepfail::sph
   reduction(min                           \
             : bad) if (n > parallel_threshold)
     for (std::size_t i = 0; i < n; ++i)
-      {
-        if (ps.kind[i] != ParticleKind::fluid)
-          continue;
-        const bool finite = ps.x[i].allFinite() && ps.v[i].allFinite() &&
-                            std::isfinite(ps.rho[i]) && ps.rho[i] > 0 &&
-                            ps.a[i].allFinite();
-        const bool inside = (ps.x[i].array() >= lo.array()).all() &&
-                            (ps.x[i].array() <= hi.array()).all();
-        const bool h_ok = ps.h[i] <= h_max;
-        if (!finite || !inside || !h_ok)
-          bad = std::min(bad, i);
-      }
-    if (bad == n)
-      return;
-    const bool finite = ps.x[bad].allFinite() && ps.v[bad].allFinite() &&
-                        std::isfinite(ps.rho[bad]) && ps.rho[bad] > 0 &&
-                        ps.a[bad].allFinite();
-    why                = !finite ? 0 : (ps.h[bad] > h_max ? 2 : 1);
-    const char *what[] = {"non-finite or non-positive state",
-                          "particle left the domain",
-                          "smoothing length grew beyond the grid cells"};
-    fail(std::string(what[why]) + " after " + stage, bad);
+      if (ps.kind[i] == ParticleKind::fluid && !state_ok(i, lo, hi))
+        bad = std::min(bad, i);
+    if (bad < n)
+      report_bad_state(bad, stage);
   }
 
   template <int dim>
@@ -1089,8 +1108,7 @@ namespace seepfail::sph
     interactions();
     const double t4 = now();
     kick(half, true);
-    check_state("the force evaluation");
-    compute_time_step();
+    compute_time_step("the force evaluation");
     if (!(dt >= prm.min_time_step))
       {
         // Name the particle that sets the step.

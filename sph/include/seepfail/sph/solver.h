@@ -410,8 +410,10 @@ namespace seepfail::sph
     template <bool variable_h, bool with_soil>
     void
     fluid_interactions();
+    /** The time step of P3 eq. 2.6.2; with @p check_stage, in the same
+     *  pass, check_state(check_stage). */
     void
-    compute_time_step();
+    compute_time_step(const char *check_stage = nullptr);
     /** Half kick.  @p closing: the step's second, whose drag terms the
      *  next step's first kick reuses (kick_with_drag()). */
     void
@@ -468,6 +470,13 @@ namespace seepfail::sph
     surface_tension();
     void
     check_state(const char *stage) const;
+    /** Particle @p i (a fluid one) finite, inside [@p lo, @p hi] and with
+     *  h within the grid's cells. */
+    bool
+    state_ok(std::size_t i, const Vec<dim> &lo, const Vec<dim> &hi) const;
+    /** Stops the run with what is wrong with particle @p bad. */
+    [[noreturn]] void
+    report_bad_state(std::size_t bad, const char *stage) const;
     void
     open_boundaries();
     /** For each (boundary, particle) of @p joined, a fluid particle that
