@@ -423,7 +423,11 @@ TEST(Consolidation, DISABLED_SeedsDoublyDrainedColumnWithinTwoPercentOfLoad)
 // tension cut-off (zero stress) and its top row carries the load as an
 // arch (sigma_xy 700-800 Pa, sigma_yy -1 160 Pa) and rises at 70-77
 // micrometres per second (100 micrometres by 2 s; with the pore pressure's
-// force on the dry surcharge switched off as well).  The column's top rows
+// force on the dry surcharge switched off as well; and after 3 000 steps
+// of dynamic relaxation at the start, velocities zeroed after each, which
+// cut the start-up speeds to 24-36 um/s: the bottom row was at the cut-off
+// again by 0.065 s, so the two-row layer is unstable in itself, not only
+// kicked by the start).  The column's top rows
 // lose about 475 Pa of load, the column swells (n + 2.8e-5 at 1.96 s,
 // evenly over rows and columns) and its pore pressure falls, most at the
 // floor, where the water has farthest to come.  With a surcharge of four
