@@ -51,23 +51,11 @@ namespace seepfail::sph
     {
       return rho0 * c0 * c0 / gamma;
     }
-    /** @brief Pressure [Pa] at density @p rho [kg/m^3].  Water's gamma = 7
-     *  is evaluated as x^7 = (x^3)^2 x, four multiplications (within a few
-     *  ulp of pow, which cost about 1 ms per step of the 100 000-particle
-     *  dam break on 2 threads); any other exponent goes through pow. */
+    /** @brief Pressure [Pa] at density @p rho [kg/m^3]. */
     double
     pressure(const double rho) const
     {
-      const double x = rho / rho0;
-      double       xg;
-      if (gamma == 7.0)
-        {
-          const double x3 = x * x * x;
-          xg              = x3 * x3 * x;
-        }
-      else
-        xg = std::pow(x, gamma);
-      return background + stiffness() * (xg - 1.0);
+      return background + stiffness() * (std::pow(rho / rho0, gamma) - 1.0);
     }
     /** @brief Density [kg/m^3] at pressure @p p [Pa] (inverse of pressure()).
      */
