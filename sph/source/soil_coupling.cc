@@ -849,25 +849,18 @@ namespace seepfail::sph
               {
                 // The velocity sum of the closing kick's loop, term for
                 // term.
-                Vec<dim> v_sum = Vec<dim>::Zero();
-                if (soil_i && !plain_water)
-                  for (std::uint32_t q = layer_end; q < fluid_end; ++q)
-                    {
-                      if (W[q] == 0.0f)
-                        continue;
-                      const std::uint32_t j = list[q];
-                      if (!(phase_table[ps.phase[j]].soil_drag_factor > 0))
-                        continue;
-                      v_sum += (volume[j] * double(W[q])) * ps.v[j];
-                    }
-                else
-                  for (std::uint32_t q = layer_end; q < fluid_end; ++q)
-                    {
-                      if (W[q] == 0.0f)
-                        continue;
-                      const std::uint32_t j = list[q];
-                      v_sum += (volume[j] * double(W[q])) * ps.v[j];
-                    }
+                Vec<dim>   v_sum     = Vec<dim>::Zero();
+                const bool by_factor = soil_i && !plain_water;
+                for (std::uint32_t q = layer_end; q < fluid_end; ++q)
+                  {
+                    if (W[q] == 0.0f)
+                      continue;
+                    const std::uint32_t j = list[q];
+                    if (by_factor &&
+                        !(phase_table[ps.phase[j]].soil_drag_factor > 0))
+                      continue;
+                    v_sum += (volume[j] * double(W[q])) * ps.v[j];
+                  }
                 relax(d, Vec<dim>(v_sum / d.s_other));
               }
             kick_scratch[i] = v_new;

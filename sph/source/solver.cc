@@ -928,9 +928,9 @@ namespace seepfail::sph
     const std::size_t n      = ps.size();
     double            dt_min = prm.max_time_step;
     std::size_t       bad    = n;
-    const Vec<dim>    lo = prm.domain_lower - Vec<dim>::Constant(0.5 * prm.dp);
-    const Vec<dim>    hi = prm.domain_upper + Vec<dim>::Constant(0.5 * prm.dp);
-    const bool        check = check_stage != nullptr;
+    Vec<dim>          lo, hi;
+    state_bounds(lo, hi);
+    const bool check = check_stage != nullptr;
 #pragma omp parallel for schedule(static) \
   reduction(min                           \
             : dt_min, bad) if (n > parallel_threshold)
@@ -983,27 +983,39 @@ namespace seepfail::sph
   }
 
   template <int dim>
+  void
+  Solver<dim>::state_bounds(Vec<dim> &lo, Vec<dim> &hi) const
+  {
+    // Half a spacing of tolerance: a particle that touches the wall surface
+    // has not left; one that crossed the wall layers has.
+    lo = prm.domain_lower - Vec<dim>::Constant(0.5 * prm.dp);
+    hi = prm.domain_upper + Vec<dim>::Constant(0.5 * prm.dp);
+  }
+
+  template <int dim>
+  bool
+  Solver<dim>::state_finite(const std::size_t i) const
+  {
+    return ps.x[i].allFinite() && ps.v[i].allFinite() &&
+           std::isfinite(ps.rho[i]) && ps.rho[i] > 0 && ps.a[i].allFinite();
+  }
+
+  template <int dim>
   bool
   Solver<dim>::state_ok(const std::size_t i,
                         const Vec<dim>   &lo,
                         const Vec<dim>   &hi) const
   {
-    const bool finite = ps.x[i].allFinite() && ps.v[i].allFinite() &&
-                        std::isfinite(ps.rho[i]) && ps.rho[i] > 0 &&
-                        ps.a[i].allFinite();
     const bool inside = (ps.x[i].array() >= lo.array()).all() &&
                         (ps.x[i].array() <= hi.array()).all();
-    return finite && inside && ps.h[i] <= h_max;
+    return state_finite(i) && inside && ps.h[i] <= h_max;
   }
 
   template <int dim>
   void
   Solver<dim>::report_bad_state(const std::size_t bad, const char *stage) const
   {
-    const bool finite = ps.x[bad].allFinite() && ps.v[bad].allFinite() &&
-                        std::isfinite(ps.rho[bad]) && ps.rho[bad] > 0 &&
-                        ps.a[bad].allFinite();
-    const int   why    = !finite ? 0 : (ps.h[bad] > h_max ? 2 : 1);
+    const int   why    = !state_finite(bad) ? 0 : (ps.h[bad] > h_max ? 2 : 1);
     const char *what[] = {"non-finite or non-positive state",
                           "particle left the domain",
                           "smoothing length grew beyond the grid cells"};
@@ -1016,10 +1028,8 @@ namespace seepfail::sph
   {
     const std::size_t n   = ps.size();
     std::size_t       bad = n;
-    // Half a spacing of tolerance: a particle that touches the wall surface
-    // has not left; one that crossed the wall layers has.
-    const Vec<dim> lo = prm.domain_lower - Vec<dim>::Constant(0.5 * prm.dp);
-    const Vec<dim> hi = prm.domain_upper + Vec<dim>::Constant(0.5 * prm.dp);
+    Vec<dim>          lo, hi;
+    state_bounds(lo, hi);
 #pragma omp parallel for schedule(static) \
   reduction(min                           \
             : bad) if (n > parallel_threshold)

@@ -470,6 +470,14 @@ namespace seepfail::sph
     surface_tension();
     void
     check_state(const char *stage) const;
+    /** The box a fluid particle must stay in: the domain and half a
+     *  spacing. */
+    void
+    state_bounds(Vec<dim> &lo, Vec<dim> &hi) const;
+    /** Particle @p i's position, velocity, density (> 0) and acceleration
+     *  finite. */
+    bool
+    state_finite(std::size_t i) const;
     /** Particle @p i (a fluid one) finite, inside [@p lo, @p hi] and with
      *  h within the grid's cells. */
     bool
