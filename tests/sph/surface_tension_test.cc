@@ -155,6 +155,15 @@ namespace
 //    the third time the drop is round) 0.0992 and 0.1237 s, -13.5 and
 //    +7.9 % (at R/40 0.1171 s, +2.1 %).  Checked within 15 %, and closer
 //    at R/20.
+// Fragile at R/20 (found 25 December): the anisotropy falls from 1.6e-6 to
+// -3e-7 in the first half period, then hovers near zero; its second and
+// third crossings, whose spacing gives the +7.9 %, come where it creeps
+// back to within 5e-10 of zero by 0.18 s.  Tait's power by
+// multiplications instead of pow (the last bits of every pressure) left it
+// turning back at -1.3e-7, one crossing, and this check failed (README,
+// the Tait paragraph of the benchmarks).  A period from a fit to a(t)
+// would be sturdier; the damping at R/20 (a fifth of the amplitude in half
+// a period) is not explained.
 TEST(OscillatingDrop, LaplacePressureAndRayleighPeriod)
 {
   const double R = 0.01, rho = 1000, sigma = 1.0;
