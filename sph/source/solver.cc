@@ -928,8 +928,8 @@ namespace seepfail::sph
     const std::size_t n      = ps.size();
     double            dt_min = prm.max_time_step;
     std::size_t       bad    = n;
-    Vec<dim>          lo, hi;
-    state_bounds(lo, hi);
+    Vec<dim>          lower, upper; // the box a particle must stay in
+    state_bounds(lower, upper);
     const bool check = check_stage != nullptr;
 #pragma omp parallel for schedule(static) \
   reduction(min                           \
@@ -938,21 +938,21 @@ namespace seepfail::sph
       {
         if (ps.kind[i] != ParticleKind::fluid)
           continue;
-        if (check && !state_ok(i, lo, hi))
+        if (check && !state_ok(i, lower, upper))
           bad = std::min(bad, i);
         const auto  &ph  = phase_table[ps.phase[i]];
-        const double hi_ = ps.h[i];
+        const double hi  = ps.h[i];
         const double c0  = has_soil && soil_phase[ps.phase[i]]
                              ? soil_wave_speed[i]
                              : sound_speed[ps.phase[i]];
         const double c   = c0 + ps.v[i].norm();
-        double       lim = prm.cfl * hi_ / c;
+        double       lim = prm.cfl * hi / c;
         const double an  = ps.a[i].norm();
         if (an > 0)
-          lim = std::min(lim, prm.force_coefficient * std::sqrt(hi_ / an));
+          lim = std::min(lim, prm.force_coefficient * std::sqrt(hi / an));
         if (prm.laminar_viscosity && ph.viscosity > 0)
           lim = std::min(lim,
-                         prm.viscous_coefficient * hi_ * hi_ * ps.rho[i] /
+                         prm.viscous_coefficient * hi * hi * ps.rho[i] /
                            ph.viscosity);
         dt_min = std::min(dt_min, lim);
       }
