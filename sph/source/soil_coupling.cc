@@ -566,12 +566,17 @@ namespace seepfail::sph
           continue;
         const std::uint32_t *list = nbr.data() + i * cap;
         const float         *F    = pair_f.data() + i * cap;
-        // Only the wall continuation in soil_interactions() reads the
-        // gradient: particles with no wall particle within 2 h skip it.
+        // Only the continuation in soil_interactions() reads the gradient:
+        // particles with no boundary particle within 2 h that carries it
+        // skip it.  (Until 25 December only wall particles counted here,
+        // while the side layers of pressure boundaries carried the
+        // continued stress too: a soil particle next to a staged region's
+        // cut face but 2 h or more from every wall read a gradient left
+        // over from an earlier step, or never set.)
         bool by_wall = false;
         for (std::uint32_t q = nbr_fluid_end[i]; q < nbr_count[i] && !by_wall;
              ++q)
-          by_wall = ps.kind[list[q]] == ParticleKind::wall && F[q] != 0.0f;
+          by_wall = F[q] != 0.0f && continues_soil_stress(list[q]);
         if (!by_wall)
           continue;
         const Vec<dim> xi = ps.x[i];
@@ -729,10 +734,7 @@ namespace seepfail::sph
             // there the mirror sigma_i misses the geostatic gradient as a
             // side wall's would.  A wall above the soil (normal pointing
             // down) only if SolverParameters::soil_stress_into_ceilings.
-            const bool ceiling = nB[dim - 1] < -0.5;
-            if ((ps.kind[j] == ParticleKind::wall &&
-                 (prm.soil_stress_into_ceilings || !ceiling)) ||
-                (nB.squaredNorm() > 0 && std::abs(nB[dim - 1]) < 0.5))
+            if (continues_soil_stress(j))
               for (int k = 0; k < dim; ++k)
                 sw -= rij[k] * stress_gradient[i][k];
             // Beyond the soil's free surface (a wall above the ground beside

@@ -646,10 +646,24 @@ namespace seepfail::sph
       {
         if (ps.kind[i] == ParticleKind::fluid)
           continue;
-        const bool      is_wall = ps.kind[i] == ParticleKind::wall;
-        const Vec<dim> *n_in    = is_wall ? nullptr : inflow_normal_of(i);
+        const bool                   is_wall = ps.kind[i] == ParticleKind::wall;
+        const PressureBoundary<dim> *layer =
+          is_wall ? nullptr : open_layer_of(i);
+        const Vec<dim> *n_in = layer ? &layer->inflow_normal : nullptr;
         if (!is_wall && n_in == nullptr)
           continue; // closed pressure layer: fixed, pressure prescribed
+        if (layer != nullptr)
+          {
+            // The particle's depth beyond the layer's inner face, for the
+            // Morris / Takeda extrapolation of the soil's velocity
+            // (soil_wall_velocity(): the soil sees the layer as a wall).
+            double face = 0;
+            for (int d = 0; d < dim; ++d)
+              face += (*n_in)[d] * ((*n_in)[d] > 0   ? layer->upper[d]
+                                    : (*n_in)[d] < 0 ? layer->lower[d]
+                                                     : 0.0);
+            ps.depth[i] = std::max(0.0, face - n_in->dot(ps.x[i]));
+          }
         // Only the pore fluid's layer in a soil run (the soil sees walls
         // through its stress): the same pairs in the same order as a scan
         // of all layers that skips the soil.

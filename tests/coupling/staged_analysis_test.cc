@@ -1216,9 +1216,48 @@ namespace
   }
 } // namespace
 
+namespace
+{
+  /** The largest speed of a soil particle in a hand-off's last state
+   *  (handoff_NN_particles_final.csv in @p dir) [m/s]. */
+  double
+  final_soil_speed(const fs::path &dir)
+  {
+    std::ifstream in(dir / "handoff_01_particles_final.csv");
+    EXPECT_TRUE(in.good()) << dir;
+    std::string line;
+    double      vmax   = 0;
+    bool        header = true;
+    while (std::getline(in, line))
+      {
+        if (line.empty() || line[0] == '#')
+          continue;
+        if (header)
+          {
+            header = false; // x_m,z_m,vx,vz,phase,kind,...
+            continue;
+          }
+        std::vector<std::string> v;
+        std::stringstream        ls(line);
+        std::string              item;
+        while (std::getline(ls, item, ','))
+          v.push_back(item);
+        if (v.size() > 5 && v[4] == "soil" && v[5] == "fluid")
+          vmax = std::max(vmax, std::hypot(std::stod(v[2]), std::stod(v[3])));
+      }
+    return vmax;
+  }
+} // namespace
+
 // A region cut 0.2 m below the ground (0.15 m below the pile's tip) at dH
-// = 50 mm stands: uplift 0.43 mm in 0.4 s, no failure (measured 22
-// December, dp = 10 mm).
+// = 50 mm stands: uplift 0.49 mm in 0.4 s, no failure, and the soil at rest
+// everywhere: its fastest particle at 0.002 m/s at 0.4 s (measured 25
+// December, dp = 10 mm).  Before the pressure layers' particles had their
+// depth beyond the face (Solver::wall_pressure(), for the Morris / Takeda
+// extrapolation that the soil's stress and viscosity apply to walls), the
+// soil's row on the bottom cut face rattled: alternating vertical speeds
+// from the upstream corner at 0.002 s, up to 0.083 m/s along the row by 0.4
+// s (0.43 mm of uplift then).
 TEST(StagedSheetPile, DeepCutRegionStandsAtALowHead)
 {
   const auto h = low_head_hand_off(-0.2, "low_deep");
@@ -1227,31 +1266,23 @@ TEST(StagedSheetPile, DeepCutRegionStandsAtALowHead)
   EXPECT_NEAR(h.at("region_m")[1].get<double>(), -0.2, 1e-9);
   EXPECT_FALSE(h.at("sph_failed").get<bool>());
   EXPECT_LT(h.at("sph_max_uplift_m").get<double>(), 1e-3);
+  EXPECT_LT(final_soil_speed(scratch("low_deep")), 0.01);
 }
 
-// The same 0.15 m below the ground (0.1 m below the tip).  NOT MET, hence
-// disabled: the ground "fails" at 0.17 s, at a head where nothing should
-// move, by a burst of the soil under the pile's tip (tip speed 0.007 m/s
-// at 0.1 s, 0.24 m/s at 0.15 s; the particles next to the tip at the
-// tension cut-off from about 0.12 s).  Measured on 22 December: the same
-// failure at 0.17 s at dH = 125 mm; with an impermeable rigid floor at
-// z0 instead of the cut face; with the bottom layers closed (no inflow,
-// no outflow); with 1-dp pressure segments instead of 3; with the layers'
-// particles held still; with the soil's velocities damped for the first
-// 0.05 or 0.1 s (then at 0.21-0.22 s); with half the CFL number.  So
-// neither the cut face, the start-up nor the time step is the cause, but
-// the soil's depth under the tip; the full-domain tank (0.3 m) and the 0.2
-// m region stand.  Without the pile's wall box nothing bursts.  The burst
-// starts under the pile's bottom face: a soil particle there drifts up into
-// the gap (2.2 mm below the face at 0.13 s, its lattice row 5 mm), its
-// horizontal effective stress rises to 6.6 kPa at 0.145 s (13 times the
-// geostatic) while its neighbours reach the tension cut-off.  Without the
-// soil's stress continued linearly into the walls (the mirror sigma_i
-// alone) the burst still comes at 0.15 s (tip speed 0.30 m/s) but the
-// prism stays below the 2 mm uplift threshold.  This is what keeps
-// `Cut faces = any` regions (a third of the particles, 15 times faster
-// holds) from use.
-TEST(StagedSheetPile, DISABLED_ShallowCutRegionStandsAtALowHead)
+// The same 0.15 m below the ground (0.1 m below the tip): it stands in its
+// 0.4 s, uplift 0.44 mm (measured 25 December).  Before the layers' depth
+// (above) the ground "failed" at 0.17 s by a burst of the soil under the
+// pile's tip (tip speed 0.27 m/s at 0.01 s, 3.4 m/s at 0.16 s; uplift 2.7
+// mm).  Not yet a region to use: held 0.8 s the tip bursts at 0.38-0.42 s
+// (7 m/s; the prism's 2 mm uplift at 0.43 s) after speeds below 1 mm/s from
+// 0.3 s, where without the soil's stress continued into the pile's bottom
+// face (the test below) it stands the 0.8 s, speeds falling to 0.2-0.5
+// mm/s.  Before the layers' depth, the burst under the tip had started with
+// a soil particle there drifting up into the gap (2.2 mm below the face at
+// 0.13 s, its lattice row 5 mm) while its neighbours reached the tension
+// cut-off, and neither the cut face's type, its segments (1 or 3 dp), the
+// start-up nor the time step changed it (22 December).
+TEST(StagedSheetPile, ShallowCutRegionStandsAtALowHead)
 {
   const auto h = low_head_hand_off(-0.15, "low_shallow");
   ASSERT_FALSE(h.is_null());
@@ -1261,11 +1292,15 @@ TEST(StagedSheetPile, DISABLED_ShallowCutRegionStandsAtALowHead)
 
 // The same with the pile's bottom face carrying the soil particle's own
 // (mirrored) stress instead of the continued one (`Soil stress continued
-// into ceilings = false`): it stands, uplift 0.37 mm in 0.4 s, tip speed
-// 0.003-0.015 m/s from 0.1 s (measured 22 December).  Not yet the default:
-// at dH = 125 mm this region still fails early, at 0.44 s (a burst at 0.4
-// s, 0.22 m/s), where the inflow-only region and the full domain stand, and
-// the shipped sheet-pile results were measured with the continuation.
+// into ceilings = false`): it stands, uplift 0.44 mm in 0.4 s, the tip at
+// 0.5 mm/s at 0.4 s (measured 25 December; before the layers' depth 0.37
+// mm and 0.003-0.015 m/s, 22 December), and held 0.8 s it stands too.  Not
+// yet the default: the loose case's `Cut faces = any` region (the prism
+// dilated, [-0.1, 0.125] x [-0.15, 0] m) fails at its first hand-off, 125
+// mm, at 0.66 s (at 0.16 s with the continuation), where the full domain
+// stands; its cut faces carry the heads of the FEM's slit pile, not of the
+// SPH's 40 mm pile (README, "The FEM's pile and the SPH's"), and the
+// shipped sheet-pile results were measured with the continuation.
 TEST(StagedSheetPile,
      ShallowCutRegionStandsAtALowHeadWithoutCeilingContinuation)
 {

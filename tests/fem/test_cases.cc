@@ -90,6 +90,44 @@ TEST(SheetPileTank, PrismCriticalHeadsMatchTheSeedWithinTenPercent)
   EXPECT_NEAR(dense, 0.194, 0.10 * 0.194);
 }
 
+// The pile as the SPH cases model it (meshes/sheet_pile_tank_thick_pile.geo:
+// 40 mm thick, a notch instead of the slit) in the steady tank at dH = 0.1
+// m, with the prism D x D/2 next to its downstream face (x = 0.02 m).  The
+// flow's longer way round the thick pile's 40 mm bottom face takes head off
+// the prism's base: measured h_a / dH = 0.255 against 0.356 with the slit
+// (0.72 times; the loose case's hydrograph at 125 mm: 0.0319 against
+// 0.0445 m, FS 1.35 against 0.97).  The full-domain SPH with its 40 mm pile
+// holds 0.027-0.034 m there at 120 mm (README, "The FEM's pile and the
+// SPH's").
+TEST(SheetPileTank, ThickPileAsInTheSphTakesHeadOffThePrism)
+{
+  auto slit       = read_case(cases / "sheet_pile_tank.prm");
+  auto thick      = slit;
+  thick.mesh.file = std::filesystem::path(SEEPFAIL_SOURCE_DIR) / "meshes" /
+                    "sheet_pile_tank_thick_pile.msh";
+  thick.post.pile_x = 0.02;
+  double ratio[2];
+  int    k = 0;
+  for (auto *p : {&slit, &thick})
+    {
+      p->validate();
+      RichardsProblem<2> problem(*p, MPI_COMM_SELF);
+      problem.setup();
+      problem.run([] {});
+      seepfail::RunDirectory run(test_support::scratch(k == 0 ? "slit"
+                                                              : "thick"),
+                                 "t",
+                                 "t",
+                                 false);
+      SeepageOutput<2>       out(problem, run);
+      const PrismResult      prism = out.terzaghi_prism();
+      ratio[k++]                   = prism.mean_excess_head / 0.1;
+    }
+  std::cout << "h_a / dH: slit " << ratio[0] << ", 40 mm pile " << ratio[1]
+            << " (" << ratio[1] / ratio[0] << " times)\n";
+  EXPECT_NEAR(ratio[1] / ratio[0], 0.72, 0.03);
+}
+
 // Modified Picard from a small first step (Celia et al. 1990, with the
 // floor of C in the matrix): the raising case's tank from a 1 ms step, the
 // ground saturated below the 50 mm head.  With the floor C_min = 1e-4 1/m

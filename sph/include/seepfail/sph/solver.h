@@ -514,6 +514,22 @@ namespace seepfail::sph
              (prm.rough_soil_layers && ps.kind[j] == ParticleKind::pressure &&
               ps.porosity[j] < 1.0);
     }
+    /** Whether boundary particle @p j carries the soil's stress continued
+     *  linearly to it (soil_interactions()): a wall, a ceiling only with
+     *  SolverParameters::soil_stress_into_ceilings; a pressure layer with a
+     *  horizontal normal (a side face, the cut face of a staged region).
+     *  soil_stress_gradients() computes the gradient for every soil
+     *  particle with such a neighbour. */
+    bool
+    continues_soil_stress(const std::size_t j) const
+    {
+      const Vec<dim> &nB      = ps.normal[j];
+      const bool      ceiling = nB[dim - 1] < -0.5;
+      return (ps.kind[j] == ParticleKind::wall &&
+              (prm.soil_stress_into_ceilings || !ceiling)) ||
+             (ps.kind[j] == ParticleKind::pressure && nB.squaredNorm() > 0 &&
+              std::abs(nB[dim - 1]) < 0.5);
+    }
     /** The fraction of the soil's shear that wall particle @p j with
      *  normal @p nB carries for a soil particle with stress @p s (1: rough,
      *  0: friction-free; between them Coulomb's tan delta,
@@ -543,6 +559,11 @@ namespace seepfail::sph
      *  + d_B / d_a up to SolverParameters::beta_max (P3 eqs. 2.7.1-2.7.2),
      *  lambda the wall's share of the shear (wall_shear_fraction(): rough
      *  1, no slip; friction-free 0, only the normal part; Coulomb between).
+     *  d_B is ps.depth[j]: set by the geometry for a wall, by
+     *  wall_pressure() each step for an open layer's particle (its depth
+     *  beyond the layer's inner face; until 25 December 0, so beta = 1 at
+     *  a layer, and a staged region's soil rattled on its bottom cut face,
+     *  tests/coupling/staged_analysis_test.cc).
      *  The soil's stress and its wall viscosity take it (soil_stress(),
      *  soil_interactions()); its density sees walls at rest (the
      *  continuity pass: with this velocity there, tried on 25 December, a
