@@ -33,6 +33,18 @@ namespace
     return d;
   }
 
+  /** The comma-separated fields of a CSV line. */
+  std::vector<std::string>
+  csv_fields(const std::string &line)
+  {
+    std::vector<std::string> v;
+    std::stringstream        ls(line);
+    std::string              item;
+    while (std::getline(ls, item, ','))
+      v.push_back(item);
+    return v;
+  }
+
   /** The shipped staged case with @p edit applied to its text (the mesh
    *  path made absolute), parsed. */
   coupling::Case
@@ -1132,11 +1144,7 @@ TEST(StagedSheetPile, TwoWayExchangesDuringAHold)
     {
       if (line.empty() || line[0] == '#')
         continue;
-      std::vector<std::string> v;
-      std::stringstream        ls(line);
-      std::string              item;
-      while (std::getline(ls, item, ','))
-        v.push_back(item);
+      const std::vector<std::string> v = csv_fields(line);
       if (header.empty())
         {
           header = v;
@@ -1237,11 +1245,7 @@ namespace
             header = false; // x_m,z_m,vx,vz,phase,kind,...
             continue;
           }
-        std::vector<std::string> v;
-        std::stringstream        ls(line);
-        std::string              item;
-        while (std::getline(ls, item, ','))
-          v.push_back(item);
+        const std::vector<std::string> v = csv_fields(line);
         if (v.size() > 5 && v[4] == "soil" && v[5] == "fluid")
           vmax = std::max(vmax, std::hypot(std::stod(v[2]), std::stod(v[3])));
       }
