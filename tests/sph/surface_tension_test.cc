@@ -167,7 +167,7 @@ namespace
 // Looked at on 25 December (the anisotropy every 1/400 of the run): at R/10
 // a(t) oscillates cleanly (1.22e-6, -6.5e-7 at 0.05 s, +5.6e-7 at 0.106 s,
 // -7.0e-7 at 0.15 s); at R/20 it is not an oscillation at the Rayleigh
-// period: it takes 0.055 s to the first crossing (Rayleigh's T/4 = 0.029
+// period: it takes 0.054 s to the first crossing (Rayleigh's T/4 = 0.029
 // s), reaches -3.0e-7 at 0.126 s and creeps back to zero, so the +7.9 %
 // measures no period.  At R/20 with the artificial viscosity off (alpha
 // 0 instead of 0.02) the amplitude still falls from 1.6e-6 to 3e-7 within
