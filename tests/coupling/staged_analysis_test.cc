@@ -10,6 +10,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -24,14 +25,41 @@ namespace
 
   const fs::path cases = fs::path(SEEPFAIL_SOURCE_DIR) / "apps" / "cases";
 
+  /** This test program's folder in the temporary directory. */
+  fs::path
+  scratch_root()
+  {
+    return fs::temp_directory_path() /
+           ("seepfail_staged_" + std::to_string(::getpid()));
+  }
+
   fs::path
   scratch(const std::string &name)
   {
-    const fs::path d = fs::temp_directory_path() /
-                       ("seepfail_staged_" + std::to_string(::getpid())) / name;
+    const fs::path d = scratch_root() / name;
     fs::create_directories(d);
     return d;
   }
+
+  /** Removes scratch_root() when the tests end, unless
+   *  SEEPFAIL_KEEP_TEST_OUTPUT is set: each run of this program wrote up to
+   *  116 MB there (the staged runs' VTU, HDF5 and figures) and left it, a
+   *  folder per process id (442 of them, 6.5 GB with the other tests'
+   *  folders, on the development machine by 25 December). */
+  class RemoveScratch : public ::testing::Environment
+  {
+  public:
+    void
+    TearDown() override
+    {
+      if (std::getenv("SEEPFAIL_KEEP_TEST_OUTPUT") != nullptr)
+        return;
+      std::error_code ec;
+      fs::remove_all(scratch_root(), ec);
+    }
+  };
+  [[maybe_unused]] ::testing::Environment *const remove_scratch =
+    ::testing::AddGlobalTestEnvironment(new RemoveScratch);
 
   /** The comma-separated fields of a CSV line. */
   std::vector<std::string>
