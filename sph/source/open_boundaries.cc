@@ -80,19 +80,14 @@ namespace seepfail::sph
                  double                      &beyond,
                  double                      &thickness)
     {
-      axis = -1;
-      for (int d = 0; d < dim; ++d)
-        if (b.inflow_normal[d] != 0)
-          axis = d;
+      axis = b.inflow_axis();
       if (axis < 0)
         return false;
       for (int d = 0; d < dim; ++d)
         if (d != axis && (x[d] < b.lower[d] || x[d] > b.upper[d]))
           return false;
-      const double sgn  = b.inflow_normal[axis];
-      const double face = sgn > 0 ? b.upper[axis] : b.lower[axis];
-      thickness         = b.upper[axis] - b.lower[axis];
-      beyond            = sgn * (x[axis] - face);
+      thickness = b.upper[axis] - b.lower[axis];
+      beyond    = b.inflow_normal[axis] * (x[axis] - b.inner_face());
       return true;
     }
   } // namespace

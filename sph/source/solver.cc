@@ -295,14 +295,10 @@ namespace seepfail::sph
       {
         if (!b.mirrored)
           continue;
-        int axis = -1;
-        for (int d = 0; d < dim; ++d)
-          if (b.inflow_normal[d] != 0)
-            axis = d;
+        const int axis = b.inflow_axis();
         if (axis < 0)
           continue;
-        const double sgn   = b.inflow_normal[axis];
-        const double face  = sgn > 0 ? b.upper[axis] : b.lower[axis];
+        const double face  = b.inner_face();
         const double p_ref = b.pressure_at(t_now);
         for (std::size_t i = 0; i < n; ++i)
           {
@@ -652,17 +648,16 @@ namespace seepfail::sph
         const Vec<dim> *n_in = layer ? &layer->inflow_normal : nullptr;
         if (!is_wall && n_in == nullptr)
           continue; // closed pressure layer: fixed, pressure prescribed
-        if (layer != nullptr)
+        if (has_soil && layer != nullptr)
           {
             // The particle's depth beyond the layer's inner face, for the
             // Morris / Takeda extrapolation of the soil's velocity
-            // (soil_wall_velocity(): the soil sees the layer as a wall).
-            double face = 0;
-            for (int d = 0; d < dim; ++d)
-              face += (*n_in)[d] * ((*n_in)[d] > 0   ? layer->upper[d]
-                                    : (*n_in)[d] < 0 ? layer->lower[d]
-                                                     : 0.0);
-            ps.depth[i] = std::max(0.0, face - n_in->dot(ps.x[i]));
+            // (soil_wall_velocity(): the soil sees the layer as a wall;
+            // nothing else reads a layer particle's depth).
+            const int axis = layer->inflow_axis();
+            ps.depth[i] =
+              std::max(0.0,
+                       (*n_in)[axis] * (layer->inner_face() - ps.x[i][axis]));
           }
         // Only the pore fluid's layer in a soil run (the soil sees walls
         // through its stress): the same pairs in the same order as a scan

@@ -98,6 +98,24 @@ namespace seepfail::sph
     /** @brief Pressure at the reference level at time @p t [Pa]. */
     double
     pressure_at(double t) const;
+    /** @brief The axis of the inflow normal (-1: a closed layer). */
+    int
+    inflow_axis() const
+    {
+      int axis = -1;
+      for (int d = 0; d < dim; ++d)
+        if (inflow_normal[d] != 0)
+          axis = d;
+      return axis;
+    }
+    /** @brief The coordinate of the inner face along inflow_axis() (the
+     *  box's side the normal points through; needs an open layer). */
+    double
+    inner_face() const
+    {
+      const int axis = inflow_axis();
+      return inflow_normal[axis] > 0 ? upper[axis] : lower[axis];
+    }
   };
 
   /**
